@@ -1,6 +1,6 @@
 //! Stability of a slow Bingham free-surface flow over seconds: the 2D mid-plane L-box with
 //! the thesis's 60C mix (eta 9 Pa s, here tau_y 30 Pa, the slump-flow magnitude), gate lifted
-//! in 0.5 s, run to 2 s. Before the free-surface fix (a crowded particle taken for surface
+//! in 0.5 s, run to 3 s (the surge reflects from the end wall and sloshes back until ~2.4 s). Before the free-surface fix (a crowded particle taken for surface
 //! got p = 0 and the film on the floor collapsed into clusters) this run ended with a
 //! particle ejected next to the gate plate at t ~ 0.75-0.9 s.
 
@@ -16,7 +16,7 @@ fn two_dimensional_lbox_settles_without_ejections_and_keeps_its_volume() {
         yield_stress: 30.0,
         plastic_viscosity: 9.0,
         gate_lift_time: 0.5,
-        end_time: 2.0,
+        end_time: 3.0,
         stop_when_at_rest: false,
         ..Default::default()
     };
@@ -29,13 +29,13 @@ fn two_dimensional_lbox_settles_without_ejections_and_keeps_its_volume() {
         peak_rms = peak_rms.max((2.0 * o.kinetic_energy / mass).sqrt());
         worst_volume = worst_volume.max(o.volume_error.abs());
     })
-    .expect("the run must reach t = 2 s without an error");
+    .expect("the run must reach t = 3 s without an error");
     let last = lbox.observe();
     let final_rms = (2.0 * last.kinetic_energy / mass).sqrt();
-    assert!((last.time - 2.0).abs() < 1e-6, "stopped at t = {}", last.time);
-    // The surge peaks near 1 m/s; by 2 s the concrete has nearly stopped.
+    assert!((last.time - 3.0).abs() < 1e-6, "stopped at t = {}", last.time);
+    // The surge peaks near 1 m/s; by 3 s the concrete has nearly stopped.
     assert!(peak_rms > 0.3, "peak rms speed {peak_rms} m/s: the concrete did not flow");
-    assert!(final_rms < 0.05 * peak_rms, "rms speed {final_rms} m/s at 2 s (peak {peak_rms})");
+    assert!(final_rms < 0.05 * peak_rms, "rms speed {final_rms} m/s at 3 s (peak {peak_rms})");
     // The goal (issue 4) is 0.5 % at the end of a run; during the surge the measure itself
     // (nominal volumes in the surface region, kernel volumes in the bulk) swings by more
     // (measured 0.67 % peak at this coarse spacing, 0.44 % at 10 mm).

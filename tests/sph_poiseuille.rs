@@ -5,8 +5,13 @@
 //! solution, `s` the distance from the centre line and `s0 = tau_y / (rho g)` the plug
 //! half-width: `u(s) = rho g (a^2 - s^2) / (2 eta) - tau_y (a - s) / eta` for `s >= s0`,
 //! `u(s0)` in the plug (tau_y = 0 gives the parabola).
+//!
+//! With Navier-slip plates (wall shear stress `k u_wall`, the L-box's friction model) the
+//! force balance fixes the wall stress at `rho g a`, so the Newtonian profile is the parabola
+//! lifted by the slip velocity `u_s = rho g a / k`.
 
-use scc::sph::scene::{Fluid, cases};
+use scc::sph::boundary::{Body, Motion, WallCondition};
+use scc::sph::scene::{Fluid, Scene, cases};
 use scc::sph::{Params, Rheology, Simulation, Vector};
 
 const RHO: f64 = 1000.0;
@@ -25,6 +30,11 @@ fn channel_error(rheology: Rheology, yield_stress: f64, layers: usize) -> f64 {
     let spacing = HEIGHT / layers as f64;
     let fluid = Fluid { density: RHO, rheology };
     let scene = cases::periodic_channel(10.0 * spacing, HEIGHT, spacing, fluid).unwrap();
+    profile_error(scene, |y| exact(y, yield_stress))
+}
+
+/// Relative L2 error of the steady velocity profile against `exact` after 10 s.
+fn profile_error(scene: Scene<2>, exact: impl Fn(f64) -> f64) -> f64 {
     let params =
         Params::<2> { gravity: Vector::<2>::new(G, 0.0), max_dt: 0.02, ..Default::default() };
     let mut simulation = Simulation::new(scene, params).unwrap();
@@ -32,7 +42,7 @@ fn channel_error(rheology: Rheology, yield_stress: f64, layers: usize) -> f64 {
     simulation.advance_to(10.0, |_| {}).unwrap();
     let (mut error, mut norm) = (0.0, 0.0);
     for (x, v) in simulation.positions().iter().zip(simulation.velocities()) {
-        let u = exact(x[1], yield_stress);
+        let u = exact(x[1]);
         error += (v[0] - u).powi(2) + v[1].powi(2);
         norm += u * u;
     }
@@ -62,4 +72,31 @@ fn bingham_channel_converges_to_the_plug_profile_as_m_grows() {
     }
     assert!(errors[0].1 > 0.1, "the coarse regularisation must be visibly wrong: {errors:?}");
     assert!(errors.last().unwrap().1 < 0.03, "L2 error at large m: {errors:?}");
+}
+
+#[test]
+fn navier_slip_plates_lift_the_parabola_by_the_slip_velocity() {
+    let a = 0.5 * HEIGHT;
+    let wall_stress = RHO * G * a;
+    let error = |k: f64, layers: usize| {
+        let plates = Body {
+            name: "plates".into(),
+            motion: Motion::Fixed,
+            condition: WallCondition::NavierSlip { coefficient: k },
+        };
+        let spacing = HEIGHT / layers as f64;
+        let fluid = Fluid { density: RHO, rheology: Rheology::Newtonian { viscosity: ETA } };
+        let scene = cases::periodic_channel_between(10.0 * spacing, HEIGHT, spacing, fluid, plates)
+            .unwrap();
+        let slip = wall_stress / k;
+        let e = profile_error(scene, |y| exact(y, 0.0) + slip);
+        println!("Navier slip k = {k}, {layers} layers: L2 error {e:.2e}");
+        e
+    };
+    // Slip as fast as the centre line's parabola part, then a tenth of it. Measured at 20
+    // layers: 2.5e-2 and 2.0e-3 (40 layers: 1.7e-2, 1.4e-3).
+    let strong_slip = error(400.0, 20);
+    let weak_slip = error(4000.0, 20);
+    assert!(strong_slip < 0.04, "k = 400: L2 error {strong_slip}");
+    assert!(weak_slip < 0.01, "k = 4000: L2 error {weak_slip}");
 }

@@ -17,10 +17,15 @@
 //! extrapolated linearly through zero relative velocity at the wall surface:
 //! `v_i - v_w = beta (v_i - v_wall)`, `beta = 1 + d_w / max(d_i, r0/2)`, with `d_w`, `d_i` the
 //! distances of the wall and fluid particle from the surface. Free slip drops the wall's
-//! viscous coupling. Navier slip adds a wall shear stress `tau_w = k (v - v_wall)_t` (k in
-//! Pa s/m) spread over the wall layer by the smoothed surface delta
-//! `delta_i = sum_w V_w |grad W_iw . n_w|` (its integral across the wall is 1, so the total
-//! force is `k v_t` times the wetted area, independent of the spacing).
+//! viscous coupling. Navier slip, the wall shear stress `tau_w = k (v - v_wall)_t` (k in
+//! Pa s/m), is the same ghost extrapolation of the tangential velocity, through zero at the
+//! slip length `b = mu / k` behind the surface: `beta = (d_i + d_w) / (d_i + b)`, so that
+//! the viscous stress `mu v_t / (d_i + b)` of the linear near-wall profile equals `k u_s` at
+//! the surface (b -> 0: no-slip; b -> infinity: free slip). The slip-Poiseuille test checks
+//! it against the exact profile, where the force balance fixes the slip velocity. (An
+//! earlier form spread `k v` over the wall layer with a smoothed surface delta: it read the
+//! velocity ~h inside the fluid, so the slip was 10-20 % off at 20 layers and converged
+//! only at first order; before a missing factor 2 was found it was also half as strong.)
 
 use super::Vector;
 use std::fmt;
@@ -168,6 +173,20 @@ pub fn no_slip_factor(wall_depth: f64, fluid_distance: f64, spacing: f64) -> f64
     1.0 + wall_depth / fluid_distance.max(0.5 * spacing)
 }
 
+/// Ghost factor of Navier slip with slip length `b = mu / k`:
+/// `beta = (d_i' + d_w) / (d_i' + b)`, `d_i' = max(d_i, r0/2)`; `b = 0` gives
+/// [`no_slip_factor`].
+#[inline]
+pub fn navier_slip_factor(
+    wall_depth: f64,
+    fluid_distance: f64,
+    spacing: f64,
+    slip_length: f64,
+) -> f64 {
+    let d = fluid_distance.max(0.5 * spacing);
+    (d + wall_depth) / (d + slip_length)
+}
+
 /// Kernel-averaged Adami pressure of wall particles:
 /// `p_w = (sum_f p_f W_wf + rho (g - a_w) . sum_f (x_w - x_f) W_wf) / sum_f W_wf`, or 0
 /// for a wall particle with no fluid within the kernel support.
@@ -241,6 +260,13 @@ mod tests {
             assert!((numeric - m.velocity(t)).norm() < 1e-6, "t = {t}");
         }
         assert!((m.displacement(1.0)[1] - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn navier_slip_factor_spans_no_slip_to_free_slip() {
+        let no_slip = no_slip_factor(1.5, 0.5, 1.0);
+        assert!((navier_slip_factor(1.5, 0.5, 1.0, 0.0) - no_slip).abs() < 1e-12);
+        assert!(navier_slip_factor(1.5, 0.5, 1.0, 1e12) < 1e-11);
     }
 
     #[test]

@@ -411,6 +411,7 @@ impl<const D: usize> Simulation<D> {
             &walls,
             self.volume,
             self.scene.spacing,
+            &self.viscosity,
         );
         let mu = viscosity::effective_viscosities(
             &self.scene.fluid.rheology,

@@ -16,7 +16,7 @@
 //! `v_n`, `gamma_dot = sqrt(2 D:D)`, `D = (grad v + grad v^T) / 2` with the Bonet-Lok corrected
 //! gradient. Walls act through ghost velocities (`boundary`).
 
-use super::boundary::{WallCondition, Walls, no_slip_factor};
+use super::boundary::{WallCondition, Walls, navier_slip_factor, no_slip_factor};
 use super::linear_solver::{SolveReport, conjugate_gradient};
 use super::neighbours::NeighbourList;
 use super::rheology::Rheology;
@@ -33,13 +33,20 @@ fn ghost_velocity<const D: usize>(
     wall_velocity: &Vector<D>,
     condition: WallCondition,
     spacing: f64,
+    viscosity: f64,
 ) -> Vector<D> {
     match condition {
         WallCondition::NoSlip => {
             let beta = no_slip_factor(depth, offset.dot(normal) - depth, spacing);
             vi - (vi - wall_velocity) * beta
         }
-        WallCondition::FreeSlip | WallCondition::NavierSlip { .. } => *vi,
+        WallCondition::FreeSlip => *vi,
+        WallCondition::NavierSlip { coefficient } => {
+            let distance = offset.dot(normal) - depth;
+            let beta = navier_slip_factor(depth, distance, spacing, viscosity / coefficient);
+            let slip = vi - wall_velocity;
+            vi - (slip - normal * normal.dot(&slip)) * beta
+        }
     }
 }
 
@@ -51,6 +58,7 @@ pub fn shear_rates<const D: usize>(
     walls: &Walls<'_, D>,
     volume: f64,
     spacing: f64,
+    previous_viscosity: &[f64],
 ) -> Vec<f64> {
     (0..list.len())
         .into_par_iter()
@@ -71,6 +79,7 @@ pub fn shear_rates<const D: usize>(
                     &body.velocity_now,
                     body.condition,
                     spacing,
+                    previous_viscosity.get(i).copied().unwrap_or(f64::INFINITY),
                 );
                 grad += (ghost - vi) * (list.offset[k] * list.gradient[k]).transpose();
             }
@@ -126,8 +135,11 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
         }
         WallCondition::FreeSlip => (0.0, 0.0),
         WallCondition::NavierSlip { coefficient } => {
-            let delta = (list.gradient[k] * list.offset[k].dot(normal)).abs() * problem.volume;
-            (0.0, coefficient * delta)
+            let distance = list.offset[k].dot(normal) - problem.walls.depth[w];
+            let slip_length = problem.viscosity[i] / coefficient;
+            let beta =
+                navier_slip_factor(problem.walls.depth[w], distance, problem.spacing, slip_length);
+            (0.0, list.laplacian[k] * problem.viscosity[i] * beta)
         }
     }
 }

@@ -36,9 +36,21 @@ pub fn hydrostatic_tank<const D: usize>(
 
 /// A 2D channel of `height` between no-slip plates, periodic over `length` along x.
 pub fn periodic_channel(length: f64, height: f64, spacing: f64, fluid: Fluid) -> Result<Scene<2>> {
+    periodic_channel_between(length, height, spacing, fluid, Body::fixed("plates"))
+}
+
+/// The periodic channel of [`periodic_channel`] between plates of the given `plates` body
+/// (e.g. with a Navier-slip wall condition).
+pub fn periodic_channel_between(
+    length: f64,
+    height: f64,
+    spacing: f64,
+    fluid: Fluid,
+    plates: Body<2>,
+) -> Result<Scene<2>> {
     let mut scene = Scene::<2>::new(spacing, fluid)?;
     scene.set_periodic(0, 0.0, length)?;
-    let walls = scene.add_body(Body::fixed("plates"))?;
+    let walls = scene.add_body(plates)?;
     scene.fluid_box(Vector::<2>::new(0.0, 0.0), Vector::<2>::new(length, height))?;
     scene.container(
         walls,
