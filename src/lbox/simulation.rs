@@ -46,7 +46,7 @@ struct Stones {
 }
 
 /// Version of [`Lbox::save`]'s byte layout.
-const LBOX_STATE_VERSION: u32 = 1;
+const LBOX_STATE_VERSION: u32 = 2;
 
 /// Mortar velocity and effective viscosity at a point: Shepard-normalised kernel averages over
 /// the fluid particles within one support (None where there is no fluid).
@@ -168,27 +168,17 @@ impl Lbox {
     }
 
     fn measure(&mut self) -> Result<()> {
-        let (fluid, kinetic, volume_error, mass) = match &self.engine {
-            Engine::Two(s) => (
-                samples(s),
-                s.kinetic_energy(),
-                s.volume_error()?,
-                s.fluid_count() as f64 * s.scene().spacing.powi(2),
-            ),
-            Engine::Three(s) => (
-                samples(s),
-                s.kinetic_energy(),
-                s.volume_error()?,
-                s.fluid_count() as f64 * s.scene().spacing.powi(3),
-            ),
+        let (fluid, kinetic, volume_error) = match &self.engine {
+            Engine::Two(s) => (samples(s), s.kinetic_energy(), s.volume_error()?),
+            Engine::Three(s) => (samples(s), s.kinetic_energy(), s.volume_error()?),
         };
         let g = &self.config.geometry;
         let front = measure::flow_front(&fluid, g, &self.settings);
         let h1 = measure::h1(&fluid, g, &self.settings);
         let h2 = measure::h2(&fluid, g, &self.settings);
         self.arrivals.observe(self.time, front);
-        let rms_speed = (2.0 * kinetic / (self.config.density * mass)).sqrt();
-        let stopped = self.stop.observe(self.time, rms_speed, front);
+        let gate_open = self.gate.edge_height(self.time) >= g.channel_height * (1.0 - 1e-9);
+        let stopped = self.stop.observe(self.time, [front, h1, h2], gate_open);
         let symmetry = if self.half_width { 2.0 } else { 1.0 };
         let (agg_passed, agg_section) = match &self.stones {
             Some(stones) => {

@@ -2,47 +2,53 @@
 //!
 //! A regularised Bingham fluid (Eq. 3.5) never stops exactly: in the plug its viscosity is
 //! large but finite, so it creeps. The test's H1, H2 are read "after the flow has stopped", so
-//! the definition must not depend on waiting forever. We call the flow stopped once, for a
-//! whole `hold_time`, (a) the rms particle speed stays below `speed_threshold`, and (b) the
-//! flow front advances by less than `speed_threshold * hold_time`. With the defaults (2 mm/s
-//! over 0.25 s) the front moves under 0.5 mm while it is declared at rest: below what a ruler
-//! reads, and below any resolution the simulation runs at.
+//! the definition must not depend on waiting forever. We call the flow stopped once the gate is
+//! fully open and, for a whole `hold_time`, the three things the test reads (the flow front,
+//! H1 and H2) each stay within `level_tolerance` of their values at the start of that window.
+//! With the defaults (1 mm over 0.25 s) nothing a person with a ruler reads changes any more,
+//! and each level moves at under 4 mm/s.
+//!
+//! An earlier form asked for an rms particle speed below 2 mm/s. At the spacings we run
+//! (6-17 mm) the particle noise of a settled L-box keeps the rms at 1-4 cm/s for seconds
+//! after the levels have frozen, so rest was never declared and every run went to its end
+//! time. The levels are what the test reports, so they are what must have stopped.
 
 use crate::Result;
 use crate::error::check;
 
-/// Detects rest from a time series of rms speed and front position.
+/// Detects rest from the time series of the measured levels (front, H1, H2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StopDetector {
-    /// Speed below which the flow counts as at rest, m/s.
-    pub speed_threshold: f64,
-    /// How long the rest must last, s.
+    /// Largest change of front, H1 or H2 over the hold time that still counts as rest, m.
+    pub level_tolerance: f64,
+    /// How long the levels must hold, s.
     pub hold_time: f64,
-    calm_since: Option<(f64, f64)>,
+    calm_since: Option<(f64, [f64; 3])>,
     stopped_at: Option<f64>,
 }
 
 impl StopDetector {
-    /// A detector with the given threshold (m/s) and hold time (s).
-    pub fn new(speed_threshold: f64, hold_time: f64) -> Result<Self> {
-        check::positive("speed_threshold", speed_threshold)?;
+    /// A detector with the given tolerance (m) and hold time (s).
+    pub fn new(level_tolerance: f64, hold_time: f64) -> Result<Self> {
+        check::positive("level_tolerance", level_tolerance)?;
         check::positive("hold_time", hold_time)?;
-        Ok(StopDetector { speed_threshold, hold_time, calm_since: None, stopped_at: None })
+        Ok(StopDetector { level_tolerance, hold_time, calm_since: None, stopped_at: None })
     }
 
-    /// Feeds one observation; returns whether the flow has (by now) stopped.
-    pub fn observe(&mut self, t: f64, rms_speed: f64, front: f64) -> bool {
+    /// Feeds one observation of `[front, h1, h2]` (m) at time `t`; `gate_open` says whether
+    /// the gate has finished rising (before that a level concrete is held, not at rest).
+    /// Returns whether the flow has (by now) stopped.
+    pub fn observe(&mut self, t: f64, levels: [f64; 3], gate_open: bool) -> bool {
         if self.stopped_at.is_some() {
             return true;
         }
-        if rms_speed >= self.speed_threshold {
+        if !gate_open {
             self.calm_since = None;
             return false;
         }
-        let (t0, x0) = *self.calm_since.get_or_insert((t, front));
-        if front - x0 > self.speed_threshold * self.hold_time {
-            // The front still creeps: restart the calm window from here.
-            self.calm_since = Some((t, front));
+        let (t0, start) = *self.calm_since.get_or_insert((t, levels));
+        if levels.iter().zip(start).any(|(now, then)| (now - then).abs() > self.level_tolerance) {
+            self.calm_since = Some((t, levels));
             return false;
         }
         if t - t0 >= self.hold_time {
@@ -59,19 +65,22 @@ impl StopDetector {
 
     /// Appends the state to `w`.
     pub fn save(&self, w: &mut crate::persist::Writer) {
-        w.f64(self.speed_threshold);
+        w.f64(self.level_tolerance);
         w.f64(self.hold_time);
-        let (t, x) = self.calm_since.unwrap_or((f64::NAN, f64::NAN));
+        let (t, levels) = self.calm_since.unwrap_or((f64::NAN, [f64::NAN; 3]));
         w.f64(t);
-        w.f64(x);
+        for v in levels {
+            w.f64(v);
+        }
         w.f64(self.stopped_at.unwrap_or(f64::NAN));
     }
 
     /// Reads a state written by [`StopDetector::save`].
     pub fn restore(r: &mut crate::persist::Reader) -> Result<Self> {
         let mut d = StopDetector::new(r.f64()?, r.f64()?)?;
-        let (t, x) = (r.f64()?, r.f64()?);
-        d.calm_since = (!t.is_nan()).then_some((t, x));
+        let t = r.f64()?;
+        let levels = [r.f64()?, r.f64()?, r.f64()?];
+        d.calm_since = (!t.is_nan()).then_some((t, levels));
         let stopped = r.f64()?;
         d.stopped_at = (!stopped.is_nan()).then_some(stopped);
         Ok(d)
@@ -85,7 +94,7 @@ impl StopDetector {
 
 impl Default for StopDetector {
     fn default() -> Self {
-        StopDetector::new(0.002, 0.25).expect("defaults are valid")
+        StopDetector::new(0.001, 0.25).expect("defaults are valid")
     }
 }
 
@@ -94,32 +103,48 @@ mod tests {
     use super::*;
 
     #[test]
-    fn decaying_flow_is_declared_stopped_after_the_hold_time() {
+    fn settling_levels_are_declared_stopped_after_the_hold_time() {
         let mut d = StopDetector::default();
         let mut stopped_at = None;
-        for i in 0..400 {
-            let t = i as f64 * 0.01;
-            let speed = 0.5 * (-3.0 * t).exp(); // drops below 2 mm/s at t = 1.84 s
-            let front = 0.6 * (1.0 - (-3.0 * t).exp());
-            if d.observe(t, speed, front) && stopped_at.is_none() {
+        for i in 0..800 {
+            let t = i as f64 * 0.005;
+            // H1 falls from 0.6 m to 0.08 m, H2 rises to 0.07 m, with 0.3 mm of noise.
+            let decay = (-3.0 * t).exp();
+            let noise = 3e-4 * (37.0 * t).sin();
+            let levels = [0.6 * (1.0 - decay), 0.08 + 0.52 * decay + noise, 0.07 * (1.0 - decay)];
+            if d.observe(t, levels, t >= 0.5) && stopped_at.is_none() {
                 stopped_at = Some(t);
             }
         }
         let t = stopped_at.expect("stops");
-        // Speed is below 2 mm/s from t = ln(250)/3 = 1.84 s; the front moves less than 0.5 mm
-        // over a 0.25 s window from t0 = ln(0.6 (1 - e^-0.75) / 0.0005) / 3 = 2.15 s. The window
-        // restarts at observations, so rest is declared between t0 + hold and t0 + 2 hold.
-        let t0 = (0.6 * (1.0 - (-0.75f64).exp()) / 0.0005).ln() / 3.0;
-        assert!(t >= t0 + 0.25 - 0.01 && t <= t0 + 0.5, "stopped at {t}, t0 = {t0}");
+        // H1 moves fastest: 1.56 e^(-3t) m/s, under 1 mm per 0.25 s (4 mm/s, less the noise)
+        // from t0 ~ ln(1.56 / 0.0028) / 3 = 2.1 s; rest is declared within two windows after.
+        let t0 = (1.56f64 / 0.0028).ln() / 3.0;
+        assert!(t >= t0 - 0.3 && t <= t0 + 0.6, "stopped at {t}, t0 = {t0}");
     }
 
     #[test]
     fn a_creeping_front_is_not_rest() {
         let mut d = StopDetector::default();
-        for i in 0..300 {
-            let t = i as f64 * 0.01;
-            // Particles slow, but the front creeps at 5 mm/s, above the threshold.
-            assert!(!d.observe(t, 0.001, 0.3 + 0.005 * t));
+        for i in 0..600 {
+            let t = i as f64 * 0.005;
+            // Levels steady, but the front creeps at 5 mm/s.
+            assert!(!d.observe(t, [0.3 + 0.005 * t, 0.1, 0.0], true));
         }
+    }
+
+    #[test]
+    fn a_held_column_behind_the_closed_gate_is_not_rest() {
+        let mut d = StopDetector::default();
+        for i in 0..200 {
+            let t = i as f64 * 0.005;
+            assert!(!d.observe(t, [0.0, 0.6, 0.0], false));
+        }
+        // Once the gate is open the same levels count, from then on.
+        for i in 200..400 {
+            d.observe(i as f64 * 0.005, [0.0, 0.6, 0.0], true);
+        }
+        let t = d.stopped_at().expect("rest once the gate is open");
+        assert!((t - 1.25).abs() < 1e-9, "stopped at {t}");
     }
 }
