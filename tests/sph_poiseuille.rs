@@ -100,3 +100,34 @@ fn navier_slip_plates_lift_the_parabola_by_the_slip_velocity() {
     assert!(strong_slip < 0.04, "k = 400: L2 error {strong_slip}");
     assert!(weak_slip < 0.01, "k = 4000: L2 error {weak_slip}");
 }
+
+/// The same Newtonian channel in 3D (periodic in x and y, plates in z): the viscous operator
+/// and the no-slip ghost are written once for both dimensions, and this checks that their
+/// lattice calibration holds in 3D too.
+#[test]
+fn newtonian_channel_in_3d_matches_the_parabola() {
+    let layers = 12;
+    let spacing = HEIGHT / layers as f64;
+    let fluid = Fluid { density: RHO, rheology: Rheology::Newtonian { viscosity: ETA } };
+    let mut scene = Scene::<3>::new(spacing, fluid).unwrap();
+    let side = 8.0 * spacing;
+    scene.set_periodic(0, 0.0, side).unwrap();
+    scene.set_periodic(1, 0.0, side).unwrap();
+    let walls = scene.add_body(Body::fixed("plates")).unwrap();
+    let top = Vector::<3>::new(side, side, HEIGHT);
+    scene.fluid_box(Vector::<3>::zeros(), top).unwrap();
+    scene.container(walls, Vector::<3>::zeros(), top, cases::WALL_LAYERS, false).unwrap();
+    let params =
+        Params::<3> { gravity: Vector::<3>::new(G, 0.0, 0.0), max_dt: 0.02, ..Default::default() };
+    let mut simulation = Simulation::new(scene, params).unwrap();
+    simulation.advance_to(10.0, |_| {}).unwrap();
+    let (mut error, mut norm) = (0.0, 0.0);
+    for (x, v) in simulation.positions().iter().zip(simulation.velocities()) {
+        let u = exact(x[2], 0.0);
+        error += (v[0] - u).powi(2) + v[1].powi(2) + v[2].powi(2);
+        norm += u * u;
+    }
+    let error = (error / norm).sqrt();
+    println!("3D Newtonian Poiseuille L2 error {error:.2e}");
+    assert!(error < 0.02, "L2 error {error}");
+}
