@@ -90,7 +90,7 @@ impl LboxConfig {
 }
 
 /// What a run reports at any moment (lbox.md "Outputs"; c-api.md `SccLboxObservation`).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct LboxObservation {
     /// Simulated time since the gate started to rise, s.
     pub time: f64,

@@ -97,6 +97,31 @@ pub fn h2(fluid: &[FluidSample], geometry: &LboxGeometry, settings: &MeasureSett
     mean_depth(fluid, settings, end - settings.h2_window, end)
 }
 
+/// The free-surface profile: mean depth across the width against x, in windows of length
+/// `bin` from the hopper's back wall to the end wall (x in [-hopper_length, channel_length]).
+/// Each entry is (window centre, mean depth), m; the depth is [`mean_depth`] of the window, so
+/// the profile's integral times the width is the concrete volume.
+pub fn surface_profile(
+    fluid: &[FluidSample],
+    geometry: &LboxGeometry,
+    settings: &MeasureSettings,
+    bin: f64,
+) -> Vec<(f64, f64)> {
+    let start = -geometry.hopper_length;
+    let length = geometry.hopper_length + geometry.channel_length;
+    if bin.is_nan() || bin <= 0.0 || !length.is_finite() {
+        return Vec::new();
+    }
+    let n = (length / bin).round().max(1.0) as usize;
+    let width = length / n as f64;
+    (0..n)
+        .map(|k| {
+            let lo = start + k as f64 * width;
+            (lo + 0.5 * width, mean_depth(fluid, settings, lo, lo + width))
+        })
+        .collect()
+}
+
 /// Flow front x_f: how far the body of concrete has advanced from the gate, m.
 ///
 /// The channel is cut into bins of `front_bin_spacings * spacing`; starting at the gate, bins
@@ -269,6 +294,25 @@ mod tests {
         assert!((h2(&fluid, &g, &s) - 0.08).abs() < 1e-12);
         // A window edge through the middle of particle cells still gives the exact depth.
         assert!((mean_depth(&fluid, &s, 0.1234, 0.2345) - 0.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn surface_profile_of_two_level_layers_integrates_to_the_volume() {
+        let g = LboxGeometry::default();
+        let r0 = 0.01;
+        let s = MeasureSettings::new_3d(&g, r0);
+        let mut fluid = block(-0.1, 0.0, 0.30, r0, g.width);
+        fluid.extend(block(0.0, 0.6, 0.08, r0, g.width));
+        let profile = surface_profile(&fluid, &g, &s, 0.025);
+        assert_eq!(profile.len(), 28);
+        for &(x, depth) in &profile {
+            let want = if x < 0.0 { 0.30 } else { 0.08 };
+            assert!((depth - want).abs() < 1e-12, "x = {x}: {depth}");
+        }
+        let volume: f64 = profile.iter().map(|p| p.1 * 0.025 * g.width).sum();
+        let exact: f64 = fluid.iter().map(|p| p.volume).sum();
+        assert!((volume - exact).abs() < 1e-12 * exact);
+        assert!(surface_profile(&fluid, &g, &s, 0.0).is_empty());
     }
 
     #[test]

@@ -81,6 +81,38 @@ fn samples<const D: usize>(sim: &Simulation<D>) -> Vec<FluidSample> {
         .collect()
 }
 
+/// One fluid particle in the apparatus's 3D coordinates (a 2D slice has y = 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleState {
+    /// Centre, m.
+    pub position: [f64; 3],
+    /// Velocity, m/s.
+    pub velocity: [f64; 3],
+    /// Pressure of the last step, Pa.
+    pub pressure: f64,
+    /// Effective (regularised Bingham) viscosity of the last step, Pa s.
+    pub viscosity: f64,
+}
+
+/// A D-dimensional vector in 3D coordinates: the 2D slice keeps x and z, with y = 0.
+fn to_3d<const D: usize>(v: &Vector<D>) -> [f64; 3] {
+    if D == 3 { [v[0], v[1], v[2]] } else { [v[0], 0.0, v[D - 1]] }
+}
+
+fn particle_states<const D: usize>(sim: &Simulation<D>) -> Vec<ParticleState> {
+    sim.positions()
+        .iter()
+        .zip(sim.velocities())
+        .zip(sim.pressures().iter().zip(sim.viscosities()))
+        .map(|((x, u), (&p, &mu))| ParticleState {
+            position: to_3d(x),
+            velocity: to_3d(u),
+            pressure: p,
+            viscosity: mu,
+        })
+        .collect()
+}
+
 /// Solver parameters of an L-box run.
 fn params<const D: usize>() -> Params<D> {
     Params { max_viscosity: 1e9, ..Params::default() }
@@ -160,6 +192,29 @@ impl Lbox {
             Engine::Two(s) => s.fluid_count(),
             Engine::Three(s) => s.fluid_count(),
         }
+    }
+
+    /// The fluid particles now, in 3D coordinates (engine order, which changes between steps).
+    pub fn particles(&self) -> Vec<ParticleState> {
+        match &self.engine {
+            Engine::Two(s) => particle_states(s),
+            Engine::Three(s) => particle_states(s),
+        }
+    }
+
+    /// The particle spacing actually simulated (the requested one snapped to the lattice), m.
+    pub fn spacing(&self) -> f64 {
+        self.settings.spacing
+    }
+
+    /// The current free-surface profile: mean depth across the (simulated) width against x
+    /// in windows of `bin` metres over hopper and channel ([`measure::surface_profile`]).
+    pub fn surface_profile(&self, bin: f64) -> Vec<(f64, f64)> {
+        let fluid = match &self.engine {
+            Engine::Two(s) => samples(s),
+            Engine::Three(s) => samples(s),
+        };
+        measure::surface_profile(&fluid, &self.config.geometry, &self.settings, bin)
     }
 
     /// The latest measurements.

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod fracture;
+mod lbox;
 mod mix;
 mod output;
 
@@ -27,6 +28,9 @@ enum Command {
     /// Fracture energy, hinge model and inverse analysis (thesis Ch. 6).
     #[command(subcommand)]
     Fracture(fracture::FractureCommand),
+    /// L-box flow simulation, validation against the laboratory, aggregates (thesis Ch. 7).
+    #[command(subcommand)]
+    Lbox(lbox::LboxCommand),
 }
 
 /// Restores the default SIGPIPE action, so `scc ... | head` ends quietly like other Unix
@@ -51,6 +55,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Mix(cmd) => mix::run(cmd, cli.json),
         Command::Fracture(cmd) => fracture::run(cmd, cli.json),
+        Command::Lbox(cmd) => lbox::run(cmd, cli.json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

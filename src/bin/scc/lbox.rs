@@ -1,0 +1,786 @@
+//! `scc lbox ...`: the L-box simulation of thesis Chapter 7 (lbox.md), its validation against
+//! the laboratory and the aggregate distribution.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use clap::{Args, Subcommand, ValueEnum};
+use serde::Serialize;
+
+use scc::lbox::config::{LboxConfig, LboxObservation};
+use scc::lbox::gate::LiftProfile;
+use scc::lbox::geometry::{BarLayout, LboxGeometry};
+use scc::lbox::mixes::{CMix, YieldSource, c_mix, c_mixes};
+use scc::lbox::plots::{ProfileMarks, profile_svg, validation_svg};
+use scc::lbox::simulation::Lbox;
+use scc::lbox::validation::{self, AggregateClassReport, MixRun};
+use scc::lbox::vtk;
+
+use crate::output::{CliResult, parse_quantity, print_json};
+
+const LENGTH: &[(&str, f64)] = &[("m", 1.0), ("cm", 1e-2), ("mm", 1e-3)];
+const TIME: &[(&str, f64)] = &[("s", 1.0), ("ms", 1e-3)];
+const STRESS: &[(&str, f64)] = &[("Pa", 1.0), ("kPa", 1e3)];
+const VISCOSITY: &[(&str, f64)] = &[("Pa.s", 1.0), ("Pas", 1.0), ("Pa s", 1.0)];
+const DENSITY: &[(&str, f64)] = &[("kg/m3", 1.0), ("kg/m^3", 1.0)];
+const FRICTION: &[(&str, f64)] = &[("N.s/m", 1.0), ("Ns/m", 1.0)];
+
+/// A quantity that must be finite and > 0.
+fn positive(s: &str, units: &[(&str, f64)]) -> Result<f64, String> {
+    let v = parse_quantity(s, units)?;
+    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("must be positive, got {s}")) }
+}
+/// A quantity that must be finite and >= 0.
+fn non_negative(s: &str, units: &[(&str, f64)]) -> Result<f64, String> {
+    let v = parse_quantity(s, units)?;
+    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(format!("must not be negative, got {s}")) }
+}
+fn spacing(s: &str) -> Result<f64, String> {
+    positive(s, LENGTH)
+}
+fn time_positive(s: &str) -> Result<f64, String> {
+    positive(s, TIME)
+}
+fn time_non_negative(s: &str) -> Result<f64, String> {
+    non_negative(s, TIME)
+}
+fn stress(s: &str) -> Result<f64, String> {
+    non_negative(s, STRESS)
+}
+fn viscosity(s: &str) -> Result<f64, String> {
+    positive(s, VISCOSITY)
+}
+fn density(s: &str) -> Result<f64, String> {
+    positive(s, DENSITY)
+}
+fn friction(s: &str) -> Result<f64, String> {
+    non_negative(s, FRICTION)
+}
+fn regularisation(s: &str) -> Result<f64, String> {
+    positive(s, TIME)
+}
+fn bars(s: &str) -> Result<BarLayout, String> {
+    let n: i64 = s.trim().parse().map_err(|_| format!("'{s}' is not 0, 2 or 3"))?;
+    BarLayout::from_count(n).map_err(|e| e.message().to_string())
+}
+fn dimension(s: &str) -> Result<u32, String> {
+    match s.trim() {
+        "2" => Ok(2),
+        "3" => Ok(3),
+        _ => Err(format!("must be 2 or 3, got {s}")),
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Source {
+    /// From the mix's slump-flow spread (Roussel & Coussot 2005, Abrams cone 5.5 l).
+    Slump,
+    /// Table 7.1 of the thesis (inverse SPH fit).
+    Table,
+}
+
+impl From<Source> for YieldSource {
+    fn from(s: Source) -> Self {
+        match s {
+            Source::Slump => YieldSource::Slump,
+            Source::Table => YieldSource::Table,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Sources {
+    Slump,
+    Table,
+    Both,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Profile {
+    /// Constant lift speed.
+    Linear,
+    /// Smoothstep: zero speed at both ends.
+    Smooth,
+}
+
+/// Resolution, gate and stopping options shared by the subcommands.
+#[derive(Args, Clone)]
+pub struct SceneArgs {
+    /// Time for the gate to rise fully, e.g. 0.5s or 500ms (0: instantaneous).
+    #[arg(long, value_parser = time_non_negative)]
+    gate_lift_time: Option<f64>,
+    /// Shape of the lift.
+    #[arg(long, value_enum, default_value = "linear")]
+    gate_profile: Profile,
+    /// 2 (vertical mid-plane slice, no bars) or 3.
+    #[arg(long = "dim", value_parser = dimension, default_value = "3")]
+    dimension: u32,
+    /// Simulated time after which the run ends even if the flow has not stopped.
+    #[arg(long, value_parser = time_positive)]
+    end_time: Option<f64>,
+    /// Run to --end-time instead of stopping once the flow is at rest.
+    #[arg(long)]
+    no_stop: bool,
+    /// Kinematic wall friction c_f between mix and steel, N s/m (thesis §7.3: 0.55).
+    #[arg(long, value_parser = friction)]
+    friction: Option<f64>,
+    /// Papanastasiou regularisation exponent m of Eq. 3.5, s.
+    #[arg(long, value_parser = regularisation)]
+    regularisation: Option<f64>,
+    /// Seed of the random aggregate placement.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Show the progress line on stderr even when it is not a terminal.
+    #[arg(long)]
+    progress: bool,
+}
+
+impl SceneArgs {
+    fn config(&self, spacing: Option<f64>, bars: Option<BarLayout>) -> Result<LboxConfig, String> {
+        let d = LboxConfig::default();
+        let geometry = match (self.dimension, bars) {
+            (2, Some(b)) if b != BarLayout::None => {
+                return Err("--bars: the 2D slice (--dim 2) has no bars; use --bars 0".into());
+            }
+            (2, _) => LboxGeometry::with_bars(BarLayout::None),
+            (_, Some(b)) => LboxGeometry::with_bars(b),
+            (_, None) => d.geometry.clone(),
+        };
+        Ok(LboxConfig {
+            geometry,
+            gate_lift_time: self.gate_lift_time.unwrap_or(d.gate_lift_time),
+            gate_profile: match self.gate_profile {
+                Profile::Linear => LiftProfile::Linear,
+                Profile::Smooth => LiftProfile::Smooth,
+            },
+            dimension: self.dimension,
+            end_time: self.end_time.unwrap_or(d.end_time),
+            stop_when_at_rest: !self.no_stop,
+            wall_friction: self.friction.unwrap_or(d.wall_friction),
+            regularisation: self.regularisation.unwrap_or(d.regularisation),
+            seed: self.seed.unwrap_or(d.seed),
+            spacing: spacing.unwrap_or(d.spacing),
+            ..d
+        })
+    }
+}
+
+#[derive(Subcommand)]
+pub enum LboxCommand {
+    /// Simulate one L-box test: a named C mix (--mix 60C) or an explicit rheology.
+    Run(RunArgs),
+    /// Run the C mixes and compare t200, t400, H2/H1 with the laboratory and the thesis.
+    Validate(ValidateArgs),
+    /// Run a mix with coarse aggregates and compare section counts with Tables 7.2, 7.5, 7.6.
+    Aggregates(AggregateArgs),
+}
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// A C mix of the thesis (30C, 40C, 50C, 60C, 70C, 80C).
+    #[arg(long)]
+    mix: Option<String>,
+    /// Where a named mix's yield stress comes from.
+    #[arg(long, value_enum, default_value = "slump")]
+    yield_source: Source,
+    /// Plastic viscosity eta, Pa s (overrides the mix's).
+    #[arg(long, value_parser = viscosity)]
+    viscosity: Option<f64>,
+    /// Yield stress tau_y, e.g. 30Pa (overrides the mix's).
+    #[arg(long, value_parser = stress)]
+    yield_stress: Option<f64>,
+    /// Density, kg/m^3 (overrides the mix's).
+    #[arg(long, value_parser = density)]
+    density: Option<f64>,
+    /// Bars behind the gate: 0, 2 or 3 (default 2 in 3D, 0 in 2D).
+    #[arg(long, value_parser = bars)]
+    bars: Option<BarLayout>,
+    /// Initial particle spacing, e.g. 10mm (snapped to 50 mm / n).
+    #[arg(long, value_parser = spacing)]
+    spacing: Option<f64>,
+    /// Track the coarse aggregates >= 8 mm (3D, full width).
+    #[arg(long)]
+    aggregates: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Write the time series of every measurement (one row per 5 ms sample) as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the final free-surface profile as SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Write VTK particle files (and a .pvd collection for ParaView) into this directory.
+    #[arg(long)]
+    vtk: Option<PathBuf>,
+    /// Simulated time between two VTK files.
+    #[arg(long, value_parser = time_positive, default_value = "50ms")]
+    vtk_interval: f64,
+}
+
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// Which yield stress to validate with.
+    #[arg(long, value_enum, default_value = "both")]
+    yield_source: Sources,
+    /// Initial particle spacing.
+    #[arg(long, value_parser = spacing, default_value = "12.5mm")]
+    spacing: f64,
+    /// Mixes to run, comma separated (default all six).
+    #[arg(long, value_delimiter = ',')]
+    mixes: Vec<String>,
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Write the table as markdown (for docs/VALIDATION.md).
+    #[arg(long)]
+    markdown: Option<PathBuf>,
+    /// Write the table as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the simulated-against-measured chart as SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct AggregateArgs {
+    /// The mix (Tables 7.2 and 7.5 have 40C and 60C).
+    #[arg(long, default_value = "40C")]
+    mix: String,
+    /// Where the yield stress comes from.
+    #[arg(long, value_enum, default_value = "slump")]
+    yield_source: Source,
+    /// Bars behind the gate: 0, 2 or 3.
+    #[arg(long, value_parser = bars, default_value = "2")]
+    bars: BarLayout,
+    /// Initial particle spacing.
+    #[arg(long, value_parser = spacing, default_value = "12.5mm")]
+    spacing: f64,
+    #[command(flatten)]
+    scene: SceneArgs,
+}
+
+/// Names the CLI flag behind a configuration field in a library message.
+fn name_flag(message: String) -> String {
+    const FLAGS: &[(&str, &str)] = &[
+        ("particle_spacing", "--spacing"),
+        ("gate_lift_time", "--gate-lift-time"),
+        ("yield_stress", "--yield-stress"),
+        ("plastic_viscosity", "--viscosity"),
+        ("regularisation", "--regularisation"),
+        ("wall_friction", "--friction"),
+        ("end_time", "--end-time"),
+        ("dimension", "--dim"),
+        ("aggregates", "--aggregates"),
+        ("density", "--density"),
+    ];
+    match FLAGS.iter().find(|(field, _)| message.contains(field)) {
+        Some((_, flag)) => format!("{flag}: {message}"),
+        None => message,
+    }
+}
+
+fn new_lbox(config: LboxConfig) -> Result<Lbox, String> {
+    Lbox::new(config).map_err(|e| name_flag(e.to_string()))
+}
+
+fn find_mix(name: &str) -> Result<CMix, String> {
+    c_mix(name).map_err(|e| format!("--mix {name}: {}", e.message()))
+}
+
+/// A `\r` status line on stderr, redrawn at most ten times a second.
+struct ProgressLine {
+    enabled: bool,
+    start: Instant,
+    last: Option<Instant>,
+    label: String,
+}
+
+impl ProgressLine {
+    fn new(forced: bool, label: String) -> Self {
+        let enabled = forced || std::io::stderr().is_terminal();
+        ProgressLine { enabled, start: Instant::now(), last: None, label }
+    }
+
+    fn show(&mut self, o: &LboxObservation, end_time: f64) {
+        if !self.enabled || self.last.is_some_and(|t| t.elapsed() < Duration::from_millis(100)) {
+            return;
+        }
+        self.last = Some(Instant::now());
+        let width = 24;
+        let filled = ((o.flow_front / 0.6).clamp(0.0, 1.0) * width as f64).round() as usize;
+        eprint!(
+            "\r{} t = {:6.3} / {:.1} s  front [{}{}] {:5.1} mm  H2/H1 {:.3}  wall {:6.1} s ",
+            self.label,
+            o.time,
+            end_time,
+            "#".repeat(filled),
+            " ".repeat(width - filled),
+            o.flow_front * 1e3,
+            o.h2_h1,
+            self.start.elapsed().as_secs_f64()
+        );
+        let _ = std::io::stderr().flush();
+    }
+
+    fn finish(&mut self) {
+        if self.enabled && self.last.is_some() {
+            eprintln!();
+        }
+    }
+}
+
+fn write_file(path: &Path, text: &str, flag: &str) -> CliResult {
+    std::fs::write(path, text).map_err(|e| format!("{flag} {}: {e}", path.display()))?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+/// The CSV header and row of one observation (every field of `LboxObservation`, SI units).
+fn observation_csv_header() -> &'static str {
+    "time_s,flow_front_m,h1_m,h2_m,h2_h1,t200_s,t400_s,stopped,agg_passed_ge_20,\
+     agg_passed_16_20,agg_passed_12_16,agg_passed_8_12,agg_section_ge_20,agg_section_16_20,\
+     agg_section_12_16,agg_section_8_12,kinetic_energy_j,volume_error\n"
+}
+
+fn observation_csv_row(o: &LboxObservation) -> String {
+    format!(
+        "{:.4},{:.6},{:.6},{:.6},{:.5},{:.5},{:.5},{},{},{},{},{},{},{},{},{},{:.6e},{:.6e}\n",
+        o.time,
+        o.flow_front,
+        o.h1,
+        o.h2,
+        o.h2_h1,
+        o.t200,
+        o.t400,
+        o.stopped as u8,
+        o.agg_passed[0],
+        o.agg_passed[1],
+        o.agg_passed[2],
+        o.agg_passed[3],
+        o.agg_section[0],
+        o.agg_section[1],
+        o.agg_section[2],
+        o.agg_section[3],
+        o.kinetic_energy,
+        o.volume_error
+    )
+}
+
+#[derive(Serialize)]
+struct RunReport {
+    mix: Option<String>,
+    yield_source: Option<YieldSource>,
+    yield_stress: f64,
+    plastic_viscosity: f64,
+    density: f64,
+    gate_lift_time: f64,
+    bars: usize,
+    dimension: u32,
+    spacing: f64,
+    particles: usize,
+    half_width: bool,
+    wall_time: f64,
+    result: LboxObservation,
+    measured: Option<Measured>,
+    thesis_sph: Option<ThesisSph>,
+    aggregates: Option<Vec<AggregateClassReport>>,
+    settlement: Option<Vec<f64>>,
+}
+
+#[derive(Serialize)]
+struct Measured {
+    t200: f64,
+    t400: f64,
+    h2_h1: f64,
+}
+
+#[derive(Serialize)]
+struct ThesisSph {
+    t200: f64,
+    t400: f64,
+}
+
+fn seconds(t: f64) -> String {
+    if t >= 0.0 { format!("{t:.3} s") } else { "not reached".into() }
+}
+
+fn run_one(args: RunArgs, json: bool) -> CliResult {
+    let mix = args.mix.as_deref().map(find_mix).transpose()?;
+    let mut config = args.scene.config(args.spacing, args.bars)?;
+    config.aggregates = args.aggregates;
+    if let Some(m) = &mix {
+        config = validation::mix_config(m, args.yield_source.into(), &config)
+            .map_err(|e| format!("--mix {}: {}", m.name, e.message()))?;
+    }
+    if let Some(v) = args.viscosity {
+        config.plastic_viscosity = v;
+    }
+    if let Some(t) = args.yield_stress {
+        config.yield_stress = t;
+    }
+    if let Some(r) = args.density {
+        config.density = r;
+    }
+    let end_time = config.end_time;
+    let stop = config.stop_when_at_rest;
+    let mut lbox = new_lbox(config)?;
+    if let Some(dir) = &args.vtk {
+        std::fs::create_dir_all(dir).map_err(|e| format!("--vtk {}: {e}", dir.display()))?;
+    }
+    let label = mix.as_ref().map_or("L-box".to_string(), |m| m.name.clone());
+    let mut progress = ProgressLine::new(args.scene.progress, label);
+    let mut series = vec![lbox.observe().clone()];
+    let mut snapshots: Vec<(f64, String)> = Vec::new();
+    let mirror = lbox.is_half_width().then_some(lbox.config().geometry.width);
+    let write_vtk = |lbox: &Lbox, snapshots: &mut Vec<(f64, String)>| -> CliResult {
+        if let Some(dir) = &args.vtk {
+            let name = format!("lbox_{:04}.vtk", snapshots.len());
+            let t = lbox.observe().time;
+            let path = dir.join(&name);
+            std::fs::write(&path, vtk::polydata(&lbox.particles(), t, mirror))
+                .map_err(|e| format!("--vtk {}: {e}", path.display()))?;
+            snapshots.push((t, name));
+        }
+        Ok(())
+    };
+    let start = Instant::now();
+    write_vtk(&lbox, &mut snapshots)?;
+    let chunk = if args.vtk.is_some() { args.vtk_interval } else { end_time };
+    let mut k = 0u64;
+    loop {
+        k += 1;
+        let next = (k as f64 * chunk).min(end_time);
+        lbox.advance(next, |o| {
+            series.push(o.clone());
+            progress.show(o, end_time);
+        })?;
+        write_vtk(&lbox, &mut snapshots)?;
+        if next >= end_time || (stop && lbox.observe().stopped) {
+            break;
+        }
+    }
+    // A run declared at rest ends at end_time, as `Lbox::run` does.
+    lbox.advance(end_time, |_| {})?;
+    let wall_time = start.elapsed().as_secs_f64();
+    progress.finish();
+    if let Some(dir) = &args.vtk {
+        write_file(&dir.join("lbox.pvd"), &vtk::collection(&snapshots), "--vtk")?;
+    }
+    if let Some(path) = &args.csv {
+        let mut text = String::from(observation_csv_header());
+        for o in &series {
+            text.push_str(&observation_csv_row(o));
+        }
+        write_file(path, &text, "--csv")?;
+    }
+    let o = lbox.observe().clone();
+    if let Some(path) = &args.svg {
+        let settings_window = 0.03_f64.max(2.0 * lbox.spacing());
+        let g = &lbox.config().geometry;
+        let marks = ProfileMarks {
+            h1: o.h1,
+            h2: o.h2,
+            h2_window: settings_window,
+            channel_length: g.channel_length,
+            hopper_length: g.hopper_length,
+            h2_h1_measured: mix.as_ref().map(|m| m.h2_h1_measured),
+        };
+        let title = format!(
+            "{}: free surface at t = {:.2} s (tau_y {:.0} Pa, eta {:.1} Pa s)",
+            mix.as_ref().map_or("L-box", |m| m.name.as_str()),
+            o.time,
+            lbox.config().yield_stress,
+            lbox.config().plastic_viscosity
+        );
+        let profile = lbox.surface_profile(lbox.spacing().max(0.01));
+        write_file(path, &profile_svg(&title, &profile, &marks)?, "--svg")?;
+    }
+    let aggregates = if args.aggregates {
+        mix.as_ref().and_then(|m| validation::aggregate_report(&lbox, &m.name).ok())
+    } else {
+        None
+    };
+    let c = lbox.config();
+    let report = RunReport {
+        mix: mix.as_ref().map(|m| m.name.clone()),
+        yield_source: mix.as_ref().map(|_| args.yield_source.into()),
+        yield_stress: c.yield_stress,
+        plastic_viscosity: c.plastic_viscosity,
+        density: c.density,
+        gate_lift_time: c.gate_lift_time,
+        bars: c.geometry.bars.count(),
+        dimension: c.dimension,
+        spacing: lbox.spacing(),
+        particles: lbox.fluid_count(),
+        half_width: lbox.is_half_width(),
+        wall_time,
+        measured: mix.as_ref().map(|m| Measured {
+            t200: m.t200_measured,
+            t400: m.t400_measured,
+            h2_h1: m.h2_h1_measured,
+        }),
+        thesis_sph: mix
+            .as_ref()
+            .map(|m| ThesisSph { t200: m.t200_thesis_sph, t400: m.t400_thesis_sph }),
+        settlement: lbox.aggregate_settlement(),
+        aggregates,
+        result: o,
+    };
+    if json {
+        return print_json(&report);
+    }
+    print_run(&report);
+    Ok(())
+}
+
+fn print_run(r: &RunReport) {
+    let o = &r.result;
+    println!(
+        "L-box {}: tau_y {:.1} Pa{}, eta {:.2} Pa s, rho {:.0} kg/m^3, gate {:.2} s, {} bars, {}D",
+        r.mix.as_deref().unwrap_or("(explicit rheology)"),
+        r.yield_stress,
+        r.yield_source.map_or(String::new(), |s| format!(" ({})", s.name())),
+        r.plastic_viscosity,
+        r.density,
+        r.gate_lift_time,
+        r.bars,
+        r.dimension
+    );
+    println!(
+        "  {} particles at {:.2} mm{}, wall time {:.1} s",
+        r.particles,
+        r.spacing * 1e3,
+        if r.half_width { ", half width (symmetry plane)" } else { "" },
+        r.wall_time
+    );
+    println!("{:<14} {:>13} {:>13} {:>13}", "", "simulated", "measured", "thesis SPH");
+    let m = r.measured.as_ref();
+    let t = r.thesis_sph.as_ref();
+    let or_dash = |v: Option<String>| v.unwrap_or_else(|| "-".into());
+    println!(
+        "{:<14} {:>13} {:>13} {:>13}",
+        "t200",
+        seconds(o.t200),
+        or_dash(m.map(|m| seconds(m.t200))),
+        or_dash(t.map(|t| seconds(t.t200)))
+    );
+    println!(
+        "{:<14} {:>13} {:>13} {:>13}",
+        "t400",
+        seconds(o.t400),
+        or_dash(m.map(|m| seconds(m.t400))),
+        or_dash(t.map(|t| seconds(t.t400)))
+    );
+    println!(
+        "{:<14} {:>13.3} {:>13} {:>13}",
+        "H2/H1",
+        o.h2_h1,
+        or_dash(m.map(|m| format!("{:.3}", m.h2_h1))),
+        "-"
+    );
+    println!("{:<14} {:>10.1} mm", "H1", o.h1 * 1e3);
+    println!("{:<14} {:>10.1} mm", "H2", o.h2 * 1e3);
+    println!("{:<14} {:>10.1} mm", "flow front", o.flow_front * 1e3);
+    println!(
+        "{:<14} {:>13}",
+        "flow",
+        if o.stopped {
+            format!("at rest by {:.2} s", o.time)
+        } else {
+            format!("moving at {:.2} s", o.time)
+        }
+    );
+    println!("{:<14} {:>+12.3} %", "volume error", 100.0 * o.volume_error);
+    if r.settlement.is_some() {
+        println!("aggregates passed the bars (>=20, 16-20, 12-16, 8-12 mm): {:?}", o.agg_passed);
+        println!(
+            "mean section count A-A/B-B: [{}]",
+            o.agg_section.iter().map(|v| format!("{v:.1}")).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if let Some(rows) = &r.aggregates {
+        print_aggregate_rows(rows);
+    }
+}
+
+fn print_aggregate_rows(rows: &[AggregateClassReport]) {
+    println!(
+        "{:<8} {:>5} {:>6} | {:>6} {:>6} {:>6} | {:>5} {:>5} {:>5} | {:>6} | {:>7} {:>7}",
+        "class",
+        "d mm",
+        "stones",
+        "sim",
+        "T7.2",
+        "T7.5",
+        "r sim",
+        "r 7.2",
+        "r 7.5",
+        "passed",
+        "z0 mm",
+        "z1 mm"
+    );
+    for a in rows {
+        println!(
+            "{:<8} {:>5.0} {:>6} | {:>6.1} {:>6.1} {:>6.1} | {:>5.2} {:>5.2} {:>5.2} | {:>6} | {:>7.1} {:>7.1}",
+            a.class,
+            a.diameter * 1e3,
+            a.count,
+            a.section_simulated,
+            a.section_measured,
+            a.section_thesis,
+            a.ratio_simulated,
+            a.ratio_measured,
+            a.ratio_thesis,
+            a.passed,
+            a.mean_height_before * 1e3,
+            a.mean_height_after * 1e3
+        );
+    }
+    println!(
+        "  section counts: mean of A-A and B-B (sim), Table 7.2 (measured), Table 7.5 (thesis \
+         SPH); r: ratio to the largest class (Table 7.6); z0/z1: mean centre height at \
+         placement / at the end"
+    );
+}
+
+#[derive(Serialize)]
+struct ValidationReport {
+    runs: Vec<MixRun>,
+    summaries: Vec<validation::ValidationSummary>,
+}
+
+fn validate(args: ValidateArgs, json: bool) -> CliResult {
+    let mixes: Vec<CMix> = if args.mixes.is_empty() {
+        c_mixes()
+    } else {
+        args.mixes
+            .iter()
+            .map(|n| find_mix(n).map_err(|e| e.replacen("--mix", "--mixes", 1)))
+            .collect::<Result<_, _>>()?
+    };
+    let sources: Vec<YieldSource> = match args.yield_source {
+        Sources::Slump => vec![YieldSource::Slump],
+        Sources::Table => vec![YieldSource::Table],
+        Sources::Both => vec![YieldSource::Slump, YieldSource::Table],
+    };
+    let base = args.scene.config(Some(args.spacing), None)?;
+    new_lbox(base.clone())?; // refuses a bad resolution before the first long run
+    let mut runs = Vec::new();
+    for source in &sources {
+        for mix in &mixes {
+            let mut progress =
+                ProgressLine::new(args.scene.progress, format!("{} ({})", mix.name, source.name()));
+            let run = validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time))
+                .map_err(|e| format!("{} ({}): {e}", mix.name, source.name()))?;
+            progress.finish();
+            if !json {
+                eprintln!(
+                    "{} ({}): t200 {}, t400 {}, H2/H1 {:.3}, {:.0} s",
+                    run.mix,
+                    source.name(),
+                    seconds(run.simulated.t200),
+                    seconds(run.simulated.t400),
+                    run.simulated.h2_h1,
+                    run.wall_time
+                );
+            }
+            runs.push(run);
+        }
+    }
+    let table = validation::markdown_table(&runs);
+    if let Some(path) = &args.markdown {
+        write_file(path, &table, "--markdown")?;
+    }
+    if let Some(path) = &args.csv {
+        write_file(path, &validation::csv_table(&runs), "--csv")?;
+    }
+    if let Some(path) = &args.svg {
+        write_file(path, &validation_svg(&runs)?, "--svg")?;
+    }
+    let summaries = sources.iter().filter_map(|s| validation::summarise(&runs, *s)).collect();
+    if json {
+        return print_json(&ValidationReport { runs, summaries });
+    }
+    println!(
+        "L-box validation: gate lift {:.2} s ({:?}), {}D, spacing {:.2} mm; measured = Table 5.4, \
+         thesis = Table 7.4 (its SPH)",
+        base.gate_lift_time,
+        base.gate_profile,
+        base.dimension,
+        runs.first().map_or(args.spacing, |r| r.spacing) * 1e3
+    );
+    print!("{table}");
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct AggregateReport {
+    mix: String,
+    yield_stress: f64,
+    particles: usize,
+    spacing: f64,
+    wall_time: f64,
+    result: LboxObservation,
+    classes: Vec<AggregateClassReport>,
+}
+
+fn aggregates(args: AggregateArgs, json: bool) -> CliResult {
+    let mix = find_mix(&args.mix)?;
+    validation::table_section_counts(&mix.name)
+        .map_err(|e| format!("--mix {}: {}", mix.name, e.message()))?;
+    let mut config = args.scene.config(Some(args.spacing), Some(args.bars))?;
+    if config.dimension != 3 {
+        return Err("--dim: the aggregate sections need the 3D model (--dim 3)".into());
+    }
+    config.aggregates = true;
+    let config = validation::mix_config(&mix, args.yield_source.into(), &config)?;
+    let end_time = config.end_time;
+    let mut lbox = new_lbox(config)?;
+    let mut progress = ProgressLine::new(args.scene.progress, format!("{} aggregates", mix.name));
+    let start = Instant::now();
+    lbox.run(|o| progress.show(o, end_time))?;
+    let wall_time = start.elapsed().as_secs_f64();
+    progress.finish();
+    let report = AggregateReport {
+        mix: mix.name.clone(),
+        yield_stress: lbox.config().yield_stress,
+        particles: lbox.fluid_count(),
+        spacing: lbox.spacing(),
+        wall_time,
+        result: lbox.observe().clone(),
+        classes: validation::aggregate_report(&lbox, &mix.name)?,
+    };
+    if json {
+        return print_json(&report);
+    }
+    let o = &report.result;
+    println!(
+        "L-box {} with aggregates: tau_y {:.1} Pa, {} particles at {:.2} mm (full width), {} \
+         stones, wall time {:.1} s",
+        report.mix,
+        report.yield_stress,
+        report.particles,
+        report.spacing * 1e3,
+        lbox.aggregates().len(),
+        report.wall_time
+    );
+    println!(
+        "  t200 {}, t400 {}, H2/H1 {:.3}, {} at {:.2} s",
+        seconds(o.t200),
+        seconds(o.t400),
+        o.h2_h1,
+        if o.stopped { "at rest" } else { "still moving" },
+        o.time
+    );
+    print_aggregate_rows(&report.classes);
+    Ok(())
+}
+
+pub fn run(cmd: LboxCommand, json: bool) -> CliResult {
+    match cmd {
+        LboxCommand::Run(args) => run_one(args, json),
+        LboxCommand::Validate(args) => validate(args, json),
+        LboxCommand::Aggregates(args) => aggregates(args, json),
+    }
+}
