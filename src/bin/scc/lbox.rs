@@ -169,6 +169,7 @@ impl SceneArgs {
 #[derive(Subcommand)]
 pub enum LboxCommand {
     /// Simulate one L-box test: a named C mix (--mix 60C) or an explicit rheology.
+    #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// Run the C mixes and compare t200, t400, H2/H1 with the laboratory and the thesis.
     Validate(ValidateArgs),
@@ -270,8 +271,8 @@ fn name_flag(message: String) -> String {
         ("regularisation", "--regularisation"),
         ("wall_friction", "--friction"),
         ("end_time", "--end-time"),
-        ("dimension", "--dim"),
         ("aggregates", "--aggregates"),
+        ("dimension", "--dim"),
         ("density", "--density"),
     ];
     match FLAGS.iter().find(|(field, _)| message.contains(field)) {

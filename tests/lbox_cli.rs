@@ -1,0 +1,218 @@
+//! The `scc lbox` command line at a coarse 2D resolution (25 mm, seconds per run): results
+//! next to the thesis's data, the CSV/SVG/VTK files it writes, and errors naming the bad
+//! argument (exit 2).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn scc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_scc")).args(args).output().expect("run scc")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn shared(name: &str) -> PathBuf {
+    let dir = std::env::var("SCC_SHARED_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")));
+    dir.join("data").join(name)
+}
+
+/// The row of `mix` in lbox_c_mixes.csv as (header, value) pairs.
+fn mix_row(mix: &str) -> Vec<(String, String)> {
+    let mut reader = csv::Reader::from_path(shared("lbox_c_mixes.csv")).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let row = reader.records().map(|r| r.unwrap()).find(|r| &r[0] == mix).unwrap();
+    headers.iter().map(str::to_string).zip(row.iter().map(str::to_string)).collect()
+}
+
+fn column(row: &[(String, String)], name: &str) -> f64 {
+    row.iter().find(|(h, _)| h == name).unwrap().1.parse().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("scc-lbox-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const COARSE_2D: [&str; 6] = ["--dim", "2", "--spacing", "25mm", "--end-time", "1.5"];
+
+#[test]
+fn run_writes_a_parseable_time_series_profile_and_vtk_snapshots() {
+    let dir = scratch("files");
+    let (csv, svg, vtk) = (dir.join("series.csv"), dir.join("profile.svg"), dir.join("vtk"));
+    let mut args = vec!["lbox", "run", "--mix", "60C"];
+    args.extend(COARSE_2D);
+    let (csv_s, svg_s, vtk_s) =
+        (csv.to_str().unwrap(), svg.to_str().unwrap(), vtk.to_str().unwrap());
+    args.extend(["--csv", csv_s, "--svg", svg_s, "--vtk", vtk_s, "--vtk-interval", "250ms"]);
+    let o = scc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for needle in ["t200", "t400", "H2/H1", "measured", "thesis SPH", "particles", "wall time"] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+
+    // CSV: every LboxObservation field, one row per 5 ms sample from t = 0 to 1.5 s.
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    assert_eq!(headers.len(), 18, "{headers:?}");
+    let time = headers.iter().position(|h| h == "time_s").unwrap();
+    let front = headers.iter().position(|h| h == "flow_front_m").unwrap();
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 301, "samples at 0, 5 ms, ..., 1.5 s");
+    assert!(rows.windows(2).all(|w| (w[1][time] - w[0][time] - 0.005).abs() < 1e-6));
+    assert!(rows.last().unwrap()[front] > 0.2, "the 60C mix flows");
+
+    // SVG: a chart with labelled axes and the measured passing ratio.
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg"), "{}", &svg_text[..50]);
+    for needle in ["x from the gate (mm)", "mean depth across the width (mm)", "measured H2/H1"] {
+        assert!(svg_text.contains(needle), "SVG lacks {needle:?}");
+    }
+
+    // VTK: a snapshot every 250 ms (t = 0 ... 1.5 s) listed in the .pvd, each self-consistent.
+    let pvd = std::fs::read_to_string(vtk.join("lbox.pvd")).unwrap();
+    let files: Vec<&str> =
+        pvd.split("file=\"").skip(1).map(|s| s.split('"').next().unwrap()).collect();
+    assert_eq!(files.len(), 7, "{pvd}");
+    for f in &files {
+        check_vtk(&vtk.join(f));
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// A legacy VTK polydata file: as many points as declared, and each point-data array complete.
+fn check_vtk(path: &Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "# vtk DataFile Version 3.0");
+    let n: usize = lines
+        .iter()
+        .find_map(|l| l.strip_prefix("POINTS "))
+        .and_then(|l| l.split_whitespace().next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(n > 0);
+    let block = |header: &str, skip: usize| -> Vec<Vec<f64>> {
+        let at = lines.iter().position(|l| l.starts_with(header)).unwrap();
+        lines[at + 1 + skip..at + 1 + skip + n]
+            .iter()
+            .map(|l| l.split_whitespace().map(|v| v.parse::<f64>().unwrap()).collect())
+            .collect()
+    };
+    let points = block("POINTS", 0);
+    assert!(points.iter().all(|p| p.len() == 3 && p[1] == 0.0), "2D slice: y = 0");
+    assert!(block("VECTORS velocity", 0).iter().all(|v| v.len() == 3));
+    assert!(block("SCALARS pressure", 1).iter().all(|v| v.len() == 1 && v[0].is_finite()));
+    let mu = block("SCALARS effective_viscosity", 1);
+    assert!(mu.iter().all(|v| v[0] > 0.0), "viscosities are positive");
+}
+
+#[test]
+fn json_run_reports_the_mix_data_and_the_slump_yield_stress() {
+    let mut args = vec!["--json", "lbox", "run", "--mix", "40C"];
+    args.extend(COARSE_2D);
+    let o = scc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let row = mix_row("40C");
+    assert_eq!(v["measured"]["t400"].as_f64().unwrap(), column(&row, "t400_exp_s"));
+    assert_eq!(v["thesis_sph"]["t200"].as_f64().unwrap(), column(&row, "t200_thesis_sph_s"));
+    assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), column(&row, "plastic_viscosity_pa_s"));
+    // Roussel & Coussot from the 650 mm spread: tau_y = 225 rho g V^2 / (128 pi^2 R^5).
+    let (rho, r) = (column(&row, "density_kg_m3"), 0.5e-3 * column(&row, "slump_spread_mm"));
+    let cone = std::f64::consts::PI * 0.3 / 3.0 * (0.05f64.powi(2) + 0.05 * 0.1 + 0.1f64.powi(2));
+    let tau = 225.0 * rho * 9.81 * cone * cone / (128.0 * std::f64::consts::PI.powi(2) * r.powi(5));
+    assert!(
+        (v["yield_stress"].as_f64().unwrap() / tau - 1.0).abs() < 1e-9,
+        "{}",
+        v["yield_stress"]
+    );
+    assert_eq!(v["dimension"], 2);
+    assert_eq!(v["half_width"], false);
+    // Table 7.1's value on request, and explicit values override the mix's.
+    let mut args = vec!["--json", "lbox", "run", "--mix", "40C", "--yield-source", "table"];
+    args.extend(["--viscosity", "12Pa.s", "--dim", "2", "--spacing", "25mm", "--end-time", "0.1"]);
+    let o = scc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["yield_stress"].as_f64().unwrap(), column(&row, "yield_stress_pa"));
+    assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), 12.0);
+}
+
+#[test]
+fn validate_prints_and_writes_the_table_for_a_subset_of_mixes() {
+    let dir = scratch("validate");
+    let (md, csv, svg) = (dir.join("v.md"), dir.join("v.csv"), dir.join("v.svg"));
+    let o = scc(&[
+        "lbox",
+        "validate",
+        "--mixes",
+        "40C,60C",
+        "--yield-source",
+        "slump",
+        "--dim",
+        "2",
+        "--spacing",
+        "25mm",
+        "--end-time",
+        "2",
+        "--markdown",
+        md.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("| 40C | slump |") && text.contains("| 60C | slump |"), "{text}");
+    assert!(text.contains("mean |error| t200"), "{text}");
+    assert_eq!(
+        std::fs::read_to_string(&md).unwrap().lines().filter(|l| l.starts_with("| ")).count(),
+        3
+    );
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let t400_exp = headers.iter().position(|h| h == "t400_exp_s").unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[1][t400_exp].parse::<f64>().unwrap(), column(&mix_row("60C"), "t400_exp_s"));
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("measured time (s)") && svg_text.contains("±15 %"));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn bad_arguments_are_named_and_exit_2() {
+    let cases: [(&[&str], &str); 11] = [
+        (&["lbox", "run", "--mix", "99Z"], "--mix 99Z"),
+        (&["lbox", "run", "--viscosity", "-1"], "--viscosity"),
+        (&["lbox", "run", "--yield-stress", "abc"], "--yield-stress"),
+        (&["lbox", "run", "--spacing", "50mm"], "--spacing"),
+        (&["lbox", "run", "--spacing", "10furlongs"], "--spacing"),
+        (&["lbox", "run", "--bars", "4"], "--bars"),
+        (&["lbox", "run", "--dim", "2", "--bars", "3"], "--bars"),
+        (&["lbox", "run", "--gate-lift-time", "nan"], "--gate-lift-time"),
+        (&["lbox", "run", "--dim", "2", "--aggregates"], "--aggregates"),
+        (&["lbox", "validate", "--mixes", "40C,99Z"], "--mixes 99Z"),
+        (&["lbox", "aggregates", "--mix", "30C"], "--mix 30C"),
+    ];
+    for (args, needle) in cases {
+        let o = scc(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+}
