@@ -121,9 +121,27 @@ fn params<const D: usize>() -> Params<D> {
 impl Lbox {
     /// Builds the run. A symmetric 3D configuration without aggregates runs on the half width.
     pub fn new(config: LboxConfig) -> Result<Self> {
+        Self::with_domain(config, None)
+    }
+
+    /// Builds the run on the half width (`Some(true)`), the full width (`Some(false)`), or
+    /// as [`Lbox::new`] chooses (`None`). The full width of a symmetric scene is the reference
+    /// the half-width saving is measured against; the half width is refused where the scene is
+    /// not mirror-symmetric (2D, aggregates, an off-centre bar layout).
+    pub fn with_domain(config: LboxConfig, half_width: Option<bool>) -> Result<Self> {
         config.validate()?;
-        let half_width =
+        let symmetric =
             config.dimension == 3 && !config.aggregates && config.geometry.is_symmetric();
+        let half_width = match half_width {
+            None => symmetric,
+            Some(true) if !symmetric => {
+                return Err(Error::InvalidArgument(
+                    "the half-width domain needs a mirror-symmetric 3D scene without aggregates"
+                        .into(),
+                ));
+            }
+            Some(choice) => choice,
+        };
         let geometry = &config.geometry;
         let (engine, mut settings) = if config.dimension == 2 {
             let scene = scene::build::<2>(&config, false)?;
