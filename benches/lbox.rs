@@ -7,7 +7,8 @@
 //! - stopping once the flow is at rest against running to the fixed end time.
 //!
 //! `cargo bench --bench lbox` (end time 10 s); `SCC_BENCH_QUICK=1 cargo bench --bench lbox`
-//! runs the same table at 25 mm to 3 s, to check that it works.
+//! runs the same table at 25 mm to 3 s, to check that it works. `SCC_BENCH_REPEAT=n` runs each
+//! case n times and keeps the shortest wall time.
 
 use std::time::Instant;
 
@@ -25,7 +26,18 @@ struct Measured {
     stopped_at: Option<f64>,
 }
 
+/// Runs `config` `repeat` times and keeps the shortest wall time (the machine is shared; the
+/// outputs of the repeats are identical, the runs being deterministic).
 fn measure(label: &'static str, config: LboxConfig, half_width: Option<bool>) -> Measured {
+    let repeat: usize =
+        std::env::var("SCC_BENCH_REPEAT").ok().and_then(|v| v.parse().ok()).unwrap_or(1).max(1);
+    (0..repeat)
+        .map(|_| measure_once(label, config.clone(), half_width))
+        .min_by(|a, b| a.wall.total_cmp(&b.wall))
+        .unwrap()
+}
+
+fn measure_once(label: &'static str, config: LboxConfig, half_width: Option<bool>) -> Measured {
     let clock = Instant::now();
     let mut lbox = Lbox::with_domain(config, half_width).expect("a valid L-box");
     let mut stopped_at = None;

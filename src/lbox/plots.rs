@@ -36,7 +36,7 @@ pub fn profile_svg(title: &str, profile: &[(f64, f64)], marks: &ProfileMarks) ->
     {
         let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let depth_max = profile.iter().map(|p| p.1).fold(marks.h1, f64::max).max(1e-3) * 1e3 * 1.1;
+        let depth_max = profile.iter().map(|p| p.1).fold(marks.h1, f64::max).max(1e-3) * 1e3 * 1.4;
         let x0 = -marks.hopper_length * 1e3;
         let x1 = marks.channel_length * 1e3;
         let mut chart = ChartBuilder::on(&root)
@@ -145,7 +145,8 @@ pub fn validation_svg(runs: &[MixRun]) -> Result<String> {
         for factor in [0.85, 1.15] {
             let series = times
                 .draw_series(LineSeries::new(
-                    [(0.0, 0.0), (t_max, factor * t_max)],
+                    // Clipped to the plot: plotters drops a segment that leaves the range.
+                    [(0.0, 0.0), (t_max.min(t_max / factor), (factor * t_max).min(t_max))],
                     BLACK.mix(0.5).stroke_width(1),
                 ))
                 .map_err(plot_error)?;
@@ -187,7 +188,7 @@ pub fn validation_svg(runs: &[MixRun]) -> Result<String> {
             .map_err(plot_error)?;
 
         let mut ratio = ChartBuilder::on(&right)
-            .caption("Passing ratio H2/H1", ("sans-serif", 18))
+            .caption("Passing ratio H2/H1: 1:1 and ±0.05", ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(56)
@@ -200,9 +201,15 @@ pub fn validation_svg(runs: &[MixRun]) -> Result<String> {
             .draw()
             .map_err(plot_error)?;
         ratio.draw_series(LineSeries::new([(0.0, 0.0), (1.0, 1.0)], BLACK)).map_err(plot_error)?;
-        for offset in [-0.05, 0.05] {
+        for offset in [-0.05_f64, 0.05] {
             ratio
-                .draw_series(LineSeries::new([(0.0, offset), (1.0, 1.0 + offset)], BLACK.mix(0.5)))
+                .draw_series(LineSeries::new(
+                    [
+                        (-offset.min(0.0), offset.max(0.0)),
+                        (1.0 - offset.max(0.0), 1.0 + offset.min(0.0)),
+                    ],
+                    BLACK.mix(0.5),
+                ))
                 .map_err(plot_error)?;
         }
         for source in [YieldSource::Slump, YieldSource::Table] {

@@ -203,13 +203,13 @@ fn percent(e: Option<f64>) -> String {
 pub fn markdown_table(runs: &[MixRun]) -> String {
     let mut out = String::from(
         "| mix | tau_y source | tau_y (Pa) | t200 sim / meas / thesis (s) | err | \
-         t400 sim / meas / thesis (s) | err | H2/H1 sim / meas | spacing (mm) | particles | \
-         wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+         t400 sim / meas / thesis (s) | err | H2/H1 sim / meas | diff | spacing (mm) | particles | \
+         wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in runs {
         out.push_str(&format!(
             "| {} | {} | {:.1} | {} / {:.2} / {:.2} | {} | {} / {:.2} / {:.2} | {} | {:.2} / {:.2} | \
-             {:.1}{} | {} | {:.0} |\n",
+             {:+.2} | {:.1}{} | {} | {:.0} |\n",
             r.mix,
             r.source.name(),
             r.yield_stress,
@@ -223,6 +223,7 @@ pub fn markdown_table(runs: &[MixRun]) -> String {
             percent(r.error_t400),
             r.simulated.h2_h1,
             r.measured[2],
+            r.error_h2_h1,
             r.spacing * 1e3,
             if r.half_width { " (half width)" } else { "" },
             r.particles,

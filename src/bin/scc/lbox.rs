@@ -169,6 +169,11 @@ impl SceneArgs {
 #[derive(Subcommand)]
 pub enum LboxCommand {
     /// Simulate one L-box test: a named C mix (--mix 60C) or an explicit rheology.
+    ///
+    /// Without --mix the rheology is the library default (eta 9 Pa s, tau_y 30 Pa, 2310
+    /// kg/m^3), changed by --viscosity, --yield-stress, --density. The final t200, t400, H1, H2,
+    /// H2/H1 are printed beside the measured (Table 5.4) and the thesis's simulated (Table 7.4)
+    /// values of a named mix.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// Run the C mixes and compare t200, t400, H2/H1 with the laboratory and the thesis.
@@ -494,7 +499,8 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
             lbox.config().yield_stress,
             lbox.config().plastic_viscosity
         );
-        let profile = lbox.surface_profile(lbox.spacing().max(0.01));
+        // Windows of two spacings: one particle cell per window would show the lattice, not the surface.
+        let profile = lbox.surface_profile((2.0 * lbox.spacing()).max(0.02));
         write_file(path, &profile_svg(&title, &profile, &marks)?, "--svg")?;
     }
     let aggregates = if args.aggregates {
