@@ -216,3 +216,37 @@ fn bad_arguments_are_named_and_exit_2() {
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn aggregates_prints_each_class_beside_tables_7_2_and_7_5() {
+    let o = scc(&[
+        "--json",
+        "lbox",
+        "aggregates",
+        "--mix",
+        "60C",
+        "--spacing",
+        "25mm",
+        "--end-time",
+        "0.3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let classes = v["classes"].as_array().unwrap();
+    assert_eq!(classes.len(), 4);
+    // Table 7.2 for 60C, largest class: the mean of sections A-A and B-B, read from the data.
+    let mut reader = csv::Reader::from_path(shared("aggregate_counts.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = reader
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| &r[0] == "60C" && &r[2] == "experiment")
+        .collect();
+    let mean: f64 = rows.iter().map(|r| r[3].parse::<f64>().unwrap()).sum::<f64>() / 2.0;
+    assert_eq!(classes[0]["section_measured"].as_f64().unwrap(), mean);
+    assert_eq!(classes[0]["ratio_measured"].as_f64().unwrap(), 1.0);
+    for c in classes {
+        assert!(c["count"].as_u64().unwrap() > 0, "{c}");
+        assert!(c["mean_height_before"].as_f64().unwrap() > 0.0, "{c}");
+    }
+    assert!((v["result"]["time"].as_f64().unwrap() - 0.3).abs() < 1e-9);
+}
