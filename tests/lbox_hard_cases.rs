@@ -77,11 +77,17 @@ fn stiff_mix_front_stays_short_of_400_mm() {
 }
 
 /// The requirement that such a stiff mix is declared at rest. It fails with the present
-/// engine: at 25 mm (and 12.5 mm in 2D) even tau_y = 6-20 kPa, where rho g H = 13.6 kPa cannot
-/// drive any flow, keeps creeping at several cm/s after 4 s (front 0.34-0.36 m and advancing),
-/// independent of the regularisation m (1e3 or 1e5 s) and of the wall friction.
+/// scene: at 25 mm (and 12.5 mm in 2D) even tau_y = 6-20 kPa, where rho g H = 13.6 kPa cannot
+/// yield the column, keeps moving at several cm/s after 4 s (front 0.34-0.36 m and
+/// advancing), independent of the regularisation m (1e3 or 1e5 s) and of the viscous CG
+/// tolerance (1e-6 or 1e-12: identical). The cause is the wall law: the Navier-slip walls
+/// (c_f = 0.55 N s/m -> k = 1.52e4 Pa s/m) carry a shear stress k v only, so wherever
+/// k v < tau_y the concrete slides along the steel as a plug instead of yielding, and a plug
+/// on a slip wall has no static friction to come to rest on. Measured (2D, 25 mm,
+/// tau_y = 20 kPa, 2 s): c_f = 0 front 0.34 m, H1 0.28 m; c_f = 0.55 front 0.24 m, H1 0.36 m;
+/// c_f = 100 N s/m (k = 2.8e6) front 0.023 m, H1 0.57 m: the column holds.
 #[test]
-#[ignore = "engine does not hold a high yield stress: the stiff mix never comes to rest"]
+#[ignore = "Navier-slip walls let a stiff plug slide: the stiff mix never comes to rest"]
 fn stiff_mix_comes_to_rest() {
     let (_, series) = run(LboxConfig { end_time: 6.0, ..coarse(6000.0, 9.0, 0.5) });
     check_run(&series, SPACING);
