@@ -154,6 +154,8 @@ pub struct ValidationSummary {
     pub worst_h2_h1_error: f64,
     /// Mixes whose front never reached 400 mm.
     pub not_reached: Vec<String>,
+    /// Mixes not at rest at the end time: their H1, H2 are not yet the test's values.
+    pub not_at_rest: Vec<String>,
 }
 
 /// Summarises the runs of `source` in `runs` (None when there is none).
@@ -182,6 +184,7 @@ pub fn summarise(runs: &[MixRun], source: YieldSource) -> Option<ValidationSumma
         worst_time_error: worst,
         worst_time_mix: worst_mix,
         worst_h2_h1_error: mine.iter().map(|r| r.error_h2_h1.abs()).fold(0.0, f64::max),
+        not_at_rest: mine.iter().filter(|r| !r.simulated.stopped).map(|r| r.mix.clone()).collect(),
         not_reached: mine
             .iter()
             .filter(|r| r.simulated.t400 < 0.0)
@@ -234,7 +237,7 @@ pub fn markdown_table(runs: &[MixRun]) -> String {
         if let Some(s) = summarise(runs, source) {
             out.push_str(&format!(
                 "\n{}: mean |error| t200 {:.1} %, t400 {:.1} %; worst {:.1} % ({}); worst \
-                 |H2/H1 error| {:.3}{}\n",
+                 |H2/H1 error| {:.3}{}{}\n",
                 source.name(),
                 100.0 * s.mean_abs_error_t200,
                 100.0 * s.mean_abs_error_t400,
@@ -245,6 +248,11 @@ pub fn markdown_table(runs: &[MixRun]) -> String {
                     String::new()
                 } else {
                     format!("; 400 mm never reached by {}", s.not_reached.join(", "))
+                },
+                if s.not_at_rest.is_empty() {
+                    String::new()
+                } else {
+                    format!("; still moving at the end time: {}", s.not_at_rest.join(", "))
                 }
             ));
         }
