@@ -27,7 +27,7 @@
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"><Real unit="s"/></ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous"><Real start="0.5" unit="s"/></ScalarVariable>
+    <ScalarVariable name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous"><Real start="1.0" unit="s"/></ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="30" unit="Pa"/></ScalarVariable>
     <!-- index 4 -->

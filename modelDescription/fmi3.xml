@@ -27,7 +27,7 @@
   <DefaultExperiment startTime="0" stopTime="5" stepSize="0.05"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous" start="0.5" unit="s"/>
+    <Float64 name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous" start="1.0" unit="s"/>
     <Float64 name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="30" unit="Pa"/>
     <Float64 name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="9" unit="Pa.s"/>
     <Float64 name="density" valueReference="10" description="Mix density" causality="parameter" variability="fixed" start="2310" unit="kg/m3"/>

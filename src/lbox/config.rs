@@ -47,7 +47,7 @@ impl Default for LboxConfig {
             plastic_viscosity: 9.0,
             density: 2310.0,
             regularisation: 1000.0,
-            gate_lift_time: 0.5,
+            gate_lift_time: 1.0,
             gate_profile: LiftProfile::Linear,
             wall_friction: 0.55,
             spacing: 0.010,
