@@ -36,9 +36,11 @@ $(VENV)/.installed: tests/python/requirements.txt
 header: $(CBINDGEN)
 	$(CBINDGEN) --quiet --output include/scc.h
 
-## The main job: runs the default case and prints it beside the thesis's numbers.
-demo: build
+## The main job: the default mix design, then the L-box of mix 60C through the FMU with fmpy,
+## printed beside the measured and the thesis's simulated values (tools/lbox_demo.py).
+demo: fmu $(VENV)/.installed
 	$(SCC) mix design --strength 70MPa --viscosity 11
+	$(VPY) tools/lbox_demo.py
 
 test: lint test-rust test-c test-python
 	@echo "make test: all suites passed"
