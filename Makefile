@@ -17,7 +17,8 @@ CTESTS     := $(patsubst tests/c/%.c,target/c/%,$(wildcard tests/c/test_*.c))
 export SCC_LIB := $(CURDIR)/$(LIB)
 export SCC_CBINDGEN := $(CBINDGEN)
 
-.PHONY: all build header check-header demo test test-rust test-c test-python lint fmu bench clean
+.PHONY: all build header check-header demo test test-rust test-c test-python test-importer lint fmu bench clean \
+	validate-fmu memcheck-python
 
 all: build
 
@@ -42,7 +43,7 @@ demo: fmu $(VENV)/.installed
 	$(SCC) mix design --strength 70MPa --viscosity 11
 	$(VPY) tools/lbox_demo.py
 
-test: lint test-rust test-c test-python
+test: lint test-rust test-c test-python test-importer
 	@echo "make test: all suites passed"
 
 lint:
@@ -79,6 +80,17 @@ export SCC_FMU3 := $(CURDIR)/$(FMU3)
 fmu: build
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi2.xml --binary $(LIB) --out $(FMU2)
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi3.xml --binary $(LIB) --out $(FMU3)
+
+## A second, independent importer: the `fmi` crate (rust-fmi) loads and runs both archives
+## (tests/importer, its own crate and target dir; its bindgen build needs libclang).
+IMPORTER := target/importer/release/scc-fmu-importer
+test-importer: fmu
+	@if [ -z "$$LIBCLANG_PATH" ] && ! ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/*/libclang-[0-9]*.so* >/dev/null 2>&1; then \
+		echo "installing libclang-dev for the fmi crate's bindgen build"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev; \
+	fi
+	cd tests/importer && $(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
+	$(IMPORTER) $(FMU2) $(FMU3)
 
 bench: build
 	$(CARGO) bench

@@ -18,7 +18,7 @@ pub struct DeclaredVariable {
     pub var_type: Option<VarType>,
     /// `causality` ("local" when absent).
     pub causality: String,
-    /// `unit`, if any.
+    /// `unit`, if any: the variable's own, else that of its `declaredType`.
     pub unit: Option<String>,
     /// `start`, if any.
     pub start: Option<String>,
@@ -76,6 +76,17 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
     let mut in_outputs = false;
     let mut open_fmi2_variable: Option<DeclaredVariable> = None;
     let mut open_fmi3_variable = false;
+    // Units of the TypeDefinitions (name, unit): a variable with a `declaredType` and no
+    // `unit` of its own has the type's unit (FMI 2.0 §2.2.3, FMI 3.0 §2.4.4).
+    let mut type_units: Vec<(String, String)> = Vec::new();
+    let unit_of = |e: &BytesStart, types: &[(String, String)]| -> Result<Option<String>, String> {
+        if let Some(unit) = attr(e, "unit")? {
+            return Ok(Some(unit));
+        }
+        let Some(declared) = attr(e, "declaredType")? else { return Ok(None) };
+        // An unknown type yields no unit, which the check then reports against the binary's.
+        Ok(types.iter().find(|(name, _)| *name == declared).map(|(_, unit)| unit.clone()))
+    };
     loop {
         let event = reader
             .read_event()
@@ -113,6 +124,16 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
                 desc.model_identifier = attr(&e, "modelIdentifier")?.unwrap_or_default()
             }
             "Category" => desc.log_categories.push(attr(&e, "name")?.unwrap_or_default()),
+            "SimpleType" | "Float64Type" | "Float32Type" | "RealType" | "Real"
+                if !in_variables =>
+            {
+                // FMI 3 types carry their name; an FMI 2 <Real> sits inside a named <SimpleType>.
+                if let Some(name) = attr(&e, "name")? {
+                    type_units.push((name, attr(&e, "unit")?.unwrap_or_default()));
+                } else if let Some(last) = type_units.last_mut() {
+                    last.1 = attr(&e, "unit")?.unwrap_or_default();
+                }
+            }
             "ModelVariables" => in_variables = !empty,
             "Outputs" => in_outputs = !empty,
             "Unknown" if in_outputs => {
@@ -147,11 +168,11 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
                 if let Some(var_type) = var_type_of(other) {
                     if let Some(v) = open_fmi2_variable.as_mut() {
                         v.var_type = var_type;
-                        v.unit = attr(&e, "unit")?;
+                        v.unit = unit_of(&e, &type_units)?;
                         v.start = attr(&e, "start")?;
                     } else {
                         let mut v = declared(&e, var_type)?;
-                        v.unit = attr(&e, "unit")?;
+                        v.unit = unit_of(&e, &type_units)?;
                         v.start = attr(&e, "start")?;
                         desc.variables.push(v);
                         open_fmi3_variable = !empty;
@@ -334,5 +355,25 @@ mod tests {
         assert_eq!(desc.variables[1].dimensions, vec![4]);
         assert_eq!(desc.variables[1].var_type, Some(VarType::Integer));
         assert_eq!(desc.outputs, vec![100]);
+    }
+
+    #[test]
+    fn a_unit_comes_from_the_declared_type_unless_the_variable_has_its_own() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" instantiationToken="{t}">
+  <TypeDefinitions><Float64Type name="Time" unit="s"/><Float64Type name="Stress" unit="Pa"/></TypeDefinitions>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" declaredType="Time"/>
+    <Float64 name="tau" valueReference="1" causality="input" declaredType="Stress" unit="kPa"/>
+    <Float64 name="ratio" valueReference="2" causality="output"/>
+  </ModelVariables>
+</fmiModelDescription>"#;
+        let units: Vec<_> = parse(xml).unwrap().variables.into_iter().map(|v| v.unit).collect();
+        assert_eq!(units, [Some("s".into()), Some("kPa".into()), None]);
+        let fmi2 = FMI2
+            .replace("<ModelVariables>", r#"<TypeDefinitions><SimpleType name="Rate"><Real unit="1/s"/></SimpleType></TypeDefinitions><ModelVariables>"#)
+            .replace(r#"<Real start="1" unit="1/s"/>"#, r#"<Real start="1" declaredType="Rate"/>"#);
+        let desc = parse(&fmi2).unwrap();
+        assert_eq!(desc.variables[1].unit.as_deref(), Some("1/s"));
+        assert_eq!(check(&desc, "{g}", "Decay", VARS, &[], &["logEvents"]), Vec::<String>::new());
     }
 }
