@@ -81,6 +81,12 @@ fmu: build
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi2.xml --binary $(LIB) --out $(FMU2)
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi3.xml --binary $(LIB) --out $(FMU3)
 
+## The FMU against the six C mixes at validation resolution (3D, 12.5 mm, both yield stresses):
+## writes docs/fmu-validation.md, .csv and .svg. Long: about an hour on 2 cores.
+VALIDATE_ARGS ?= --spacing 12.5e-3
+validate-fmu: fmu $(VENV)/.installed
+	$(VPY) tools/fmu_validate.py $(VALIDATE_ARGS)
+
 ## A second, independent importer: the `fmi` crate (rust-fmi) loads and runs both archives
 ## (tests/importer, its own crate and target dir; its bindgen build needs libclang).
 IMPORTER := target/importer/release/scc-fmu-importer

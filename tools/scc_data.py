@@ -65,16 +65,20 @@ def simulate(inputs, end_time, interval=0.1, progress=None, fmu=FMU2):
     """Runs the FMU through fmpy until the flow has stopped or `end_time` is reached.
 
     `progress(time, outputs, wall_s)` is called after every communication step. Returns the
-    outputs at the last communication point plus `time` (s simulated) and `wall_s`."""
+    outputs at the last communication point plus `time` (s simulated), `wall_s`, and `history`:
+    the outputs at every communication point, `time` included, as fmpy recorded them."""
     from fmpy import simulate_fmu
 
     start = time.perf_counter()
     last = {}
+    recorded = []
 
     def step_finished(t, recorder):
         names = [c[0] for c in recorder.cols]
         last.clear()
         last.update(zip(names, recorder.rows[-1]))
+        if not recorded:
+            recorded.append(recorder)
         if progress is not None:
             progress(t, last, time.perf_counter() - start)
         return not bool(last["flow_stopped"])
@@ -84,6 +88,8 @@ def simulate(inputs, end_time, interval=0.1, progress=None, fmu=FMU2):
     result = {name: float(last[name]) for name in OUTPUTS if name != "flow_stopped"}
     result["flow_stopped"] = bool(last["flow_stopped"])
     result["time"] = float(last["time"])
+    names = [c[0] for c in recorded[0].cols]
+    result["history"] = [dict(zip(names, row)) for row in recorded[0].rows]
     result["wall_s"] = time.perf_counter() - start
     return result
 

@@ -1,4 +1,5 @@
-"""Helpers for driving the L-box FMUs through fmpy's low-level classes."""
+"""Helpers for driving the L-box FMUs through fmpy's low-level classes, and the L-box C ABI."""
+import ctypes
 import os
 import pathlib
 import shutil
@@ -75,3 +76,19 @@ class Slave:
         self.fmu.terminate()
         self.fmu.freeInstance()
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class SccLboxConfig(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in (
+        "hopper_length", "width", "hopper_height", "channel_length", "channel_height", "fill_height",
+        "yield_stress", "plastic_viscosity", "density", "gate_lift_time")] + [
+        ("bars", ctypes.c_int32), ("bar_diameter", ctypes.c_double), ("bar_x", ctypes.c_double),
+        ("particle_spacing", ctypes.c_double), ("dimension", ctypes.c_int32), ("aggregates", ctypes.c_int32),
+        ("seed", ctypes.c_uint32), ("regularisation", ctypes.c_double), ("wall_friction", ctypes.c_double),
+        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32)]
+
+
+class SccLboxObservation(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in ("time", "flow_front", "h1", "h2", "h2_h1", "t200", "t400")] + [
+        ("stopped", ctypes.c_int32), ("agg_passed", ctypes.c_uint32 * 4), ("agg_section", ctypes.c_double * 4),
+        ("kinetic_energy", ctypes.c_double), ("volume_error", ctypes.c_double)]

@@ -14,7 +14,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from conftest import ROOT
-from fmu_helpers import FMU2, FMU3, OUTPUTS, QUICK, Slave
+from fmu_helpers import FMU2, FMU3, OUTPUTS, QUICK, SccLboxConfig, SccLboxObservation, Slave
 
 BOTH = [FMU2, FMU3]
 
@@ -39,22 +39,6 @@ def test_fmi2_and_fmi3_give_the_same_numbers():
     for name in OUTPUTS:
         assert list(a[name]) == list(b[name]), name
     assert a["flow_front"][-1] > 0.05, "the concrete has left the hopper"
-
-
-class SccLboxConfig(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in (
-        "hopper_length", "width", "hopper_height", "channel_length", "channel_height", "fill_height",
-        "yield_stress", "plastic_viscosity", "density", "gate_lift_time")] + [
-        ("bars", ctypes.c_int32), ("bar_diameter", ctypes.c_double), ("bar_x", ctypes.c_double),
-        ("particle_spacing", ctypes.c_double), ("dimension", ctypes.c_int32), ("aggregates", ctypes.c_int32),
-        ("seed", ctypes.c_uint32), ("regularisation", ctypes.c_double), ("wall_friction", ctypes.c_double),
-        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32)]
-
-
-class SccLboxObservation(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("time", "flow_front", "h1", "h2", "h2_h1", "t200", "t400")] + [
-        ("stopped", ctypes.c_int32), ("agg_passed", ctypes.c_uint32 * 4), ("agg_section", ctypes.c_double * 4),
-        ("kinetic_energy", ctypes.c_double), ("volume_error", ctypes.c_double)]
 
 
 def test_outputs_through_the_fmu_equal_the_direct_c_api_run(lib):
