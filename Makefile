@@ -87,6 +87,20 @@ VALIDATE_ARGS ?= --spacing 12.5e-3
 validate-fmu: fmu $(VENV)/.installed
 	$(VPY) tools/fmu_validate.py $(VALIDATE_ARGS)
 
+## The whole pytest suite under valgrind memcheck, FMU cases at their coarsest (SCC_FMU_COARSE=1),
+## CPython's own uninitialised-value reports suppressed; then the libscc frames are counted.
+## About 20 min on 2 cores; not part of `make test`.
+MEMCHECK_DIR := target/memcheck
+memcheck-python: fmu $(VENV)/.installed $(CBINDGEN)
+	rm -rf $(MEMCHECK_DIR) && mkdir -p $(MEMCHECK_DIR)
+	SCC_FMU_COARSE=1 PYTHONMALLOC=malloc valgrind --tool=memcheck --error-exitcode=99 \
+		--trace-children=yes --trace-children-skip='*cbindgen*' \
+		--suppressions=tests/python/valgrind-cpython.supp --leak-check=full \
+		--show-leak-kinds=definite --errors-for-leak-kinds=definite --num-callers=40 \
+		--log-file=$(MEMCHECK_DIR)/vg.%p.log \
+		$(VPY) -m pytest -q -p no:cacheprovider tests/python
+	$(PYTHON) tools/memcheck_summary.py --strict $(MEMCHECK_DIR)/vg.*.log
+
 ## A second, independent importer: the `fmi` crate (rust-fmi) loads and runs both archives
 ## (tests/importer, its own crate and target dir; its bindgen build needs libclang).
 IMPORTER := target/importer/release/scc-fmu-importer

@@ -124,9 +124,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
                 desc.model_identifier = attr(&e, "modelIdentifier")?.unwrap_or_default()
             }
             "Category" => desc.log_categories.push(attr(&e, "name")?.unwrap_or_default()),
-            "SimpleType" | "Float64Type" | "Float32Type" | "RealType" | "Real"
-                if !in_variables =>
-            {
+            "SimpleType" | "Float64Type" | "Float32Type" | "Real" if !in_variables => {
                 // FMI 3 types carry their name; an FMI 2 <Real> sits inside a named <SimpleType>.
                 if let Some(name) = attr(&e, "name")? {
                     type_units.push((name, attr(&e, "unit")?.unwrap_or_default()));

@@ -14,8 +14,10 @@ from conftest import ROOT
 FMU2 = pathlib.Path(os.environ.get("SCC_FMU2", ROOT / "fmu" / "SccLBox.fmu"))
 FMU3 = pathlib.Path(os.environ.get("SCC_FMU3", ROOT / "fmu" / "SccLBox-fmi3.fmu"))
 
-# A fast configuration: the 2D mid-plane slice at 12.5 mm, gate lifted in 0.1 s.
-QUICK = {"dimension": 2, "particle_spacing": 0.0125, "gate_lift_time": 0.1}
+# SCC_FMU_COARSE=1 (make memcheck-python): the coarsest cases, for runs under valgrind.
+COARSE = os.environ.get("SCC_FMU_COARSE") == "1"
+# A fast configuration: the 2D mid-plane slice at 12.5 mm (25 mm coarse), gate lifted in 0.1 s.
+QUICK = {"dimension": 2, "particle_spacing": 0.025 if COARSE else 0.0125, "gate_lift_time": 0.1}
 OUTPUTS = ["flow_front", "H1", "H2", "H2_H1", "t200", "t400", "volume_error", "kinetic_energy"]
 
 

@@ -48,7 +48,8 @@ def test_outputs_through_the_fmu_equal_the_direct_c_api_run(lib):
     lib.scc_lbox_free.argtypes = [ctypes.c_void_p]
     config = SccLboxConfig()
     lib.scc_lbox_config_default(ctypes.byref(config))
-    config.dimension, config.particle_spacing, config.gate_lift_time = 2, 0.0125, 0.1
+    config.dimension, config.particle_spacing, config.gate_lift_time = (
+        QUICK["dimension"], QUICK["particle_spacing"], QUICK["gate_lift_time"])
     handle = ctypes.c_void_p()
     assert lib.scc_lbox_new(ctypes.byref(config), ctypes.byref(handle)) == 0
     fmu = Slave(FMU2)

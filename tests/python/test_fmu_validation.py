@@ -17,14 +17,16 @@ import xml.etree.ElementTree as ElementTree
 import pytest
 
 from conftest import ROOT, read_table
+from fmu_helpers import COARSE as UNDER_MEMCHECK
 from fmu_helpers import SccLboxConfig, SccLboxObservation
 
 sys.path.insert(0, str(ROOT / "tools"))
 import fmu_validate  # noqa: E402
 import scc_data  # noqa: E402
 
-# Coarse: about 2 s of wall time per mix. 4 s of flow lets the slowest mix reach the end wall.
-COARSE = {"spacing": 0.025, "dimension": 2, "end_time": 4.0, "interval": 0.1}
+# Coarse: about 2 s of wall time per mix. 4 s of flow lets the slowest mix reach the end wall
+# (2 s, enough for every slump-spread mix, under SCC_FMU_COARSE=1 for valgrind).
+COARSE = {"spacing": 0.025, "dimension": 2, "end_time": 2.0 if UNDER_MEMCHECK else 4.0, "interval": 0.1}
 OUT = ROOT / "target" / "fmu-validation"
 COMPARED = [("flow_front", "flow_front"), ("H1", "h1"), ("H2", "h2"), ("H2_H1", "h2_h1"),
             ("t200", "t200"), ("t400", "t400"), ("volume_error", "volume_error")]
