@@ -94,7 +94,7 @@ MEMCHECK_DIR := target/memcheck
 memcheck-python: fmu $(VENV)/.installed $(CBINDGEN)
 	rm -rf $(MEMCHECK_DIR) && mkdir -p $(MEMCHECK_DIR)
 	SCC_FMU_COARSE=1 PYTHONMALLOC=malloc valgrind --tool=memcheck --error-exitcode=99 \
-		--trace-children=yes --trace-children-skip='*cbindgen*' \
+		--trace-children=yes --trace-children-skip='*cbindgen*,*ldconfig*' \
 		--suppressions=tests/python/valgrind-cpython.supp --leak-check=full \
 		--show-leak-kinds=definite --errors-for-leak-kinds=definite --num-callers=40 \
 		--log-file=$(MEMCHECK_DIR)/vg.%p.log \

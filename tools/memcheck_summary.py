@@ -1,22 +1,24 @@
-"""Summarises valgrind memcheck logs: errors per process, and those with a libscc frame.
+"""Summarises valgrind memcheck logs: errors per process, and those in libscc.
 
-    python3 tools/memcheck_summary.py target/memcheck/vg.*.log
+    python3 tools/memcheck_summary.py [--strict] target/memcheck/vg.*.log
 
-A frame belongs to libscc when it lies in libscc.so or in the FMU's SccLBox.so (the same
-cdylib, extracted by fmpy into a temporary folder) or names a function of the `scc` crate.
-Exit status 1 when any error (after suppressions) has such a frame, or when a log reports
-errors at all and `--strict` is given; 0 otherwise.
+An error belongs to libscc when any frame of its stacks lies in libscc.so or in the FMU's
+SccLBox.so (the same cdylib, extracted by fmpy into a temporary folder) or names a function
+of the `scc` crate. Exit status 1 when any unsuppressed error has such a frame, or, with
+`--strict`, when any process reports an unsuppressed error at all; 0 otherwise. (Valgrind's
+XML output is not used: a child forked before an exec writes into its parent's XML file.)
 """
 import argparse
 import collections
 import re
 import sys
 
-ERROR_START = re.compile(r"^==(\d+)== (Invalid|Conditional|Use of uninitialised|Syscall param|"
-                         r"Mismatched|Source and destination|Argument|\d+ bytes in \d+ blocks are definitely)")
-FRAME = re.compile(r"^==\d+==    (?:at|by) 0x[0-9A-F]+: (.*)$")
+FRAME = re.compile(r"^==\d+==    (at|by) 0x[0-9A-Fa-f]+: (.*)$")
+LINE = re.compile(r"^==\d+== (.*)$")
 SUMMARY = re.compile(r"ERROR SUMMARY: (\d+) errors from (\d+) contexts \(suppressed: (\d+) from (\d+)\)")
 COMMAND = re.compile(r"^==\d+== Command: (.*)$")
+# Lines that open a further stack of the same error, not a new error.
+SUB_STACK = ("Address 0x", "Block was alloc", "Uninitialised value was created", "Block was free")
 
 
 def ours(frame):
@@ -24,21 +26,22 @@ def ours(frame):
 
 
 def parse(path):
+    """(command, (errors, contexts, suppressed, suppressed contexts) or None, error blocks)."""
     with open(path, errors="replace") as f:
         lines = f.read().splitlines()
-    command, summary, blocks, block = "", None, [], None
-    for line in lines:
+    command, summary, blocks = "", None, []
+    for i, line in enumerate(lines):
         if m := COMMAND.match(line):
             command = m.group(1)
         if m := SUMMARY.search(line):
             summary = tuple(int(g) for g in m.groups())
-        if ERROR_START.match(line):
-            block = {"kind": line.split("== ", 1)[1], "frames": []}
-            blocks.append(block)
-        elif block is not None and (m := FRAME.match(line)):
-            block["frames"].append(m.group(1))
-        elif block is not None and line.rstrip().endswith("=="):
-            block = None
+        if m := FRAME.match(line):
+            if m.group(1) == "at":
+                header = LINE.match(lines[i - 1]).group(1).strip() if i and LINE.match(lines[i - 1]) else ""
+                if not header.startswith(SUB_STACK) or not blocks:
+                    blocks.append({"kind": header, "frames": []})
+            if blocks:
+                blocks[-1]["frames"].append(m.group(2))
     return command, summary, blocks
 
 
@@ -47,28 +50,31 @@ def main(argv=None):
     parser.add_argument("logs", nargs="+")
     parser.add_argument("--strict", action="store_true", help="fail on any unsuppressed error")
     args = parser.parse_args(argv)
-    total = suppressed = in_ours = 0
-    top_frames = collections.Counter()
+    total = suppressed = in_ours = processes = 0
+    kinds = collections.Counter()
     for path in args.logs:
         command, summary, blocks = parse(path)
         if summary is None:
-            print(f"{path}: no ERROR SUMMARY (process killed or still running?): {command[:90]}")
+            print(f"{path}: no ERROR SUMMARY (a fork that exec'd an untraced program, or killed): "
+                  f"{command[:90]}")
             continue
+        processes += 1
         errors, contexts, supp, _ = summary
         total += errors
         suppressed += supp
         mine = [b for b in blocks if any(ours(f) for f in b["frames"])]
         in_ours += len(mine)
         for b in blocks:
-            top_frames[(b["kind"][:60], b["frames"][0] if b["frames"] else "?")] += 1
+            kinds[(b["kind"][:70], b["frames"][0][:90] if b["frames"] else "?")] += 1
         print(f"{path}: {errors} errors from {contexts} contexts, {supp} suppressed, "
               f"{len(mine)} contexts with a libscc frame: {command[:90]}")
         for b in mine:
             print("  libscc:", b["kind"])
             for frame in b["frames"][:12]:
                 print("     ", frame)
-    print(f"total: {total} errors, {suppressed} suppressed, {in_ours} contexts with a libscc frame")
-    for (kind, frame), n in top_frames.most_common(10):
+    print(f"total over {processes} processes: {total} errors, {suppressed} suppressed, "
+          f"{in_ours} contexts with a libscc frame")
+    for (kind, frame), n in kinds.most_common(10):
         print(f"  {n} x {kind} at {frame}")
     return 1 if in_ours or (args.strict and total) else 0
 

@@ -86,12 +86,16 @@ def test_a_serialized_state_restores_in_another_instance_and_another_process(tmp
     s = Slave(FMU2)
     s.initialize(**QUICK)
     s.step(0.05)
-    blob = s.fmu.serializeFMUstate(s.fmu.getFMUstate())
+    state = s.fmu.getFMUstate()
+    blob = s.fmu.serializeFMUstate(state)
+    s.fmu.freeFMUstate(state)
     s.step(0.05)
     reference = s.outputs()
     other = Slave(FMU2, instance="other")
     other.initialize(**QUICK)
-    other.fmu.setFMUstate(other.fmu.deSerializeFMUstate(blob))
+    restored = other.fmu.deSerializeFMUstate(blob)
+    other.fmu.setFMUstate(restored)
+    other.fmu.freeFMUstate(restored)
     other.time = 0.05
     other.step(0.05)
     assert other.outputs() == reference
@@ -102,10 +106,13 @@ sys.path.insert(0, {str(ROOT / 'tests' / 'python')!r})
 from fmu_helpers import Slave, QUICK
 s = Slave()
 s.initialize(**QUICK)
-s.fmu.setFMUstate(s.fmu.deSerializeFMUstate(open({str(tmp_path / 'state.bin')!r}, 'rb').read()))
+state = s.fmu.deSerializeFMUstate(open({str(tmp_path / 'state.bin')!r}, 'rb').read())
+s.fmu.setFMUstate(state)
+s.fmu.freeFMUstate(state)
 s.time = 0.05
 s.step(0.05)
 print(json.dumps(s.outputs()))
+s.free()
 """
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout.strip().splitlines()[-1]) == reference
