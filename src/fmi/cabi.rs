@@ -172,29 +172,35 @@ pub fn boolean(v: Value) -> bool {
 }
 
 /// The FMU-state functions, identical in FMI 2 and FMI 3 but for their names. A state is a
-/// boxed [`SavedState`] behind the importer's opaque pointer.
+/// boxed [`SavedState`] behind the importer's opaque pointer, registered with the instance
+/// that made it ([`StateRegistry`](crate::fmi::instance::StateRegistry)): a pointer the
+/// instance did not hand out is refused, and states the importer never frees are freed
+/// with the instance.
 pub mod state {
     use super::*;
-    use crate::fmi::instance::SavedState;
+
+    const FOREIGN: &str = "FMUstate was not made by this instance (or was already freed)";
 
     /// Saves the state into a new FMU state, or overwrites the one `*state` points to.
     ///
     /// # Safety
-    /// `state` must be NULL or point to NULL or to a state of this library.
+    /// `state` must be NULL or point to a writable pointer.
     pub unsafe fn get(call: &str, c: *mut c_void, state: *mut *mut c_void) -> CStatus {
         with_instance(call, c, |inst| {
             if state.is_null() {
                 return inst.error("FMUstate is NULL");
             }
+            // SAFETY: `state` is non-NULL and writable per the contract.
+            let current = unsafe { *state };
+            if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
+                return inst.error(FOREIGN);
+            }
             match inst.get_state() {
                 Ok(saved) => {
-                    // SAFETY: `state` is non-NULL; `*state` is NULL or one of our boxed states.
-                    unsafe {
-                        if (*state).is_null() {
-                            *state = Box::into_raw(Box::new(saved)).cast();
-                        } else {
-                            *(*state).cast::<SavedState>() = saved;
-                        }
+                    // SAFETY: `current` is NULL or a live state of this instance.
+                    match unsafe { inst.states.lookup(current) } {
+                        Some(existing) => *existing = saved,
+                        None => unsafe { *state = inst.states.adopt(saved) },
                     }
                     Status::Ok
                 }
@@ -206,13 +212,16 @@ pub mod state {
     /// Restores a saved FMU state.
     ///
     /// # Safety
-    /// `state` must be NULL or a state of this library.
+    /// `state` may be any pointer: only the instance's own states are dereferenced.
     pub unsafe fn set(call: &str, c: *mut c_void, state: *mut c_void) -> CStatus {
         with_instance(call, c, |inst| {
-            // SAFETY: per the contract; NULL is refused.
-            match unsafe { state.cast::<SavedState>().as_ref() } {
+            if state.is_null() {
+                return inst.error("FMUstate is NULL");
+            }
+            // SAFETY: a live state of this instance; nothing frees it during the call.
+            match unsafe { inst.states.lookup(state) } {
                 Some(saved) => inst.set_state(saved),
-                None => inst.error("FMUstate is NULL"),
+                None => inst.error(FOREIGN),
             }
         })
     }
@@ -220,19 +229,22 @@ pub mod state {
     /// Frees a saved FMU state and sets `*state` to NULL.
     ///
     /// # Safety
-    /// `state` must be NULL or point to NULL or to a state of this library.
+    /// `state` must be NULL or point to a writable pointer.
     pub unsafe fn free(call: &str, c: *mut c_void, state: *mut *mut c_void) -> CStatus {
         with_instance(call, c, |inst| {
             if state.is_null() {
                 return inst.error("FMUstate is NULL");
             }
-            // SAFETY: `*state` is NULL or a Box<SavedState> raw pointer.
-            unsafe {
-                if !(*state).is_null() {
-                    drop(Box::from_raw((*state).cast::<SavedState>()));
-                    *state = std::ptr::null_mut();
-                }
+            // SAFETY: `state` is non-NULL and writable per the contract.
+            let current = unsafe { *state };
+            if current.is_null() {
+                return Status::Ok;
             }
+            if !inst.states.release(current) {
+                return inst.error(FOREIGN);
+            }
+            // SAFETY: as above.
+            unsafe { *state = std::ptr::null_mut() };
             Status::Ok
         })
     }
@@ -240,7 +252,7 @@ pub mod state {
     /// Size of the serialised FMU state, bytes.
     ///
     /// # Safety
-    /// `state` must be NULL or a state of this library; `size` NULL or writable.
+    /// `size` must be NULL or writable; `state` may be any pointer.
     pub unsafe fn size(
         call: &str,
         c: *mut c_void,
@@ -248,13 +260,18 @@ pub mod state {
         size: *mut usize,
     ) -> CStatus {
         with_instance(call, c, |inst| {
-            // SAFETY: per the contract; NULLs are refused.
-            match (unsafe { state.cast::<SavedState>().as_ref() }, size.is_null()) {
-                (Some(saved), false) => {
-                    unsafe { size.write(inst.serialize(saved).len()) };
+            if state.is_null() || size.is_null() {
+                return inst.error("FMUstate or size is NULL");
+            }
+            // SAFETY: a live state of this instance.
+            match unsafe { inst.states.lookup(state) } {
+                Some(saved) => {
+                    let bytes = inst.serialize(saved).len();
+                    // SAFETY: `size` is non-NULL and writable per the contract.
+                    unsafe { size.write(bytes) };
                     Status::Ok
                 }
-                _ => inst.error("FMUstate or size is NULL"),
+                None => inst.error(FOREIGN),
             }
         })
     }
@@ -262,7 +279,7 @@ pub mod state {
     /// Serialises an FMU state into `size` bytes at `out`.
     ///
     /// # Safety
-    /// `out` must be NULL or have room for `size` bytes.
+    /// `out` must be NULL or have room for `size` bytes; `state` may be any pointer.
     pub unsafe fn serialize(
         call: &str,
         c: *mut c_void,
@@ -271,9 +288,12 @@ pub mod state {
         size: usize,
     ) -> CStatus {
         with_instance(call, c, |inst| {
-            // SAFETY: per the contract; NULLs are refused.
-            let Some(saved) = (unsafe { state.cast::<SavedState>().as_ref() }) else {
+            if state.is_null() {
                 return inst.error("FMUstate is NULL");
+            }
+            // SAFETY: a live state of this instance.
+            let Some(saved) = (unsafe { inst.states.lookup(state) }) else {
+                return inst.error(FOREIGN);
             };
             let bytes = inst.serialize(saved);
             if out.is_null() || size < bytes.len() {
@@ -291,7 +311,7 @@ pub mod state {
     /// Restores an FMU state from bytes, possibly written by another process.
     ///
     /// # Safety
-    /// `bytes` must be NULL or hold `size` bytes; `state` NULL or point to NULL or a state.
+    /// `bytes` must be NULL or hold `size` bytes; `state` NULL or point to a writable pointer.
     pub unsafe fn deserialize(
         call: &str,
         c: *mut c_void,
@@ -307,14 +327,17 @@ pub mod state {
             if state.is_null() {
                 return inst.error("FMUstate is NULL");
             }
+            // SAFETY: `state` is non-NULL and writable per the contract.
+            let current = unsafe { *state };
+            if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
+                return inst.error(FOREIGN);
+            }
             match inst.deserialize(bytes) {
                 Ok(saved) => {
-                    // SAFETY: `*state` is NULL or one of our boxed states.
-                    unsafe {
-                        if !(*state).is_null() {
-                            drop(Box::from_raw((*state).cast::<SavedState>()));
-                        }
-                        *state = Box::into_raw(Box::new(saved)).cast();
+                    // SAFETY: `current` is NULL or a live state of this instance.
+                    match unsafe { inst.states.lookup(current) } {
+                        Some(existing) => *existing = saved,
+                        None => unsafe { *state = inst.states.adopt(saved) },
                     }
                     Status::Ok
                 }

@@ -677,6 +677,33 @@ mod tests {
     }
 
     #[test]
+    fn a_state_of_another_instance_or_a_freed_one_is_refused_and_leftovers_go_with_the_instance() {
+        let (c, other) = (instantiate(), instantiate());
+        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        let mut kept: Fmi2FmuState = std::ptr::null_mut();
+        unsafe {
+            assert_eq!(fmi2GetFMUstate(c, &mut state), 0);
+            assert_eq!(fmi2GetFMUstate(c, &mut kept), 0);
+            assert_eq!(fmi2SetFMUstate(other, state), FMI2_ERROR, "not other's state");
+            let mut size = 0usize;
+            assert_eq!(fmi2SerializedFMUstateSize(other, state, &mut size), FMI2_ERROR);
+            let mut alias = state;
+            assert_eq!(fmi2FreeFMUstate(other, &mut alias), FMI2_ERROR);
+            assert_eq!(alias, state, "a refused free leaves the pointer");
+            let mut bogus: Fmi2FmuState = std::ptr::dangling_mut::<u64>().cast();
+            assert_eq!(fmi2GetFMUstate(c, &mut bogus), FMI2_ERROR, "never dereferenced");
+            assert_eq!(fmi2FreeFMUstate(c, &mut alias), 0);
+            assert_eq!(fmi2SetFMUstate(c, state), FMI2_ERROR, "already freed");
+            let inst = c.cast::<Instance>().as_ref().unwrap();
+            assert_eq!(inst.states.len(), 1, "`kept` is still live");
+            // fmi2FreeInstance frees `kept` too (valgrind runs of the C and Python suites
+            // would report it as lost otherwise).
+            fmi2FreeInstance(c);
+            fmi2FreeInstance(other);
+        }
+    }
+
+    #[test]
     fn bad_values_and_references_are_refused() {
         let c = instantiate();
         let nan = f64::NAN;

@@ -59,6 +59,66 @@ pub struct SavedState {
     terminated: bool,
 }
 
+/// The FMU states an instance has handed out and the importer has not yet freed, boxed behind
+/// the importer's opaque pointers. fmi2FreeInstance "frees all the allocated memory ... that
+/// [has] been allocated by the functions of the FMU interface" (FMI 2.0.4 §2.1.5; FMI 3.0
+/// fmi3FreeInstance alike), so the states still live are freed with the instance; and a
+/// pointer that is not one of them is refused instead of dereferenced.
+#[derive(Default)]
+pub struct StateRegistry {
+    live: HashSet<usize>,
+}
+
+impl StateRegistry {
+    /// Boxes `saved` and returns the opaque pointer the importer keeps.
+    pub fn adopt(&mut self, saved: SavedState) -> *mut std::ffi::c_void {
+        let pointer = Box::into_raw(Box::new(saved));
+        self.live.insert(pointer as usize);
+        pointer.cast()
+    }
+
+    /// The state behind `pointer` if this registry handed it out and it is not yet freed.
+    ///
+    /// # Safety
+    /// The reference must not outlive a later `release` of the same pointer or the registry.
+    pub unsafe fn lookup<'a>(&self, pointer: *mut std::ffi::c_void) -> Option<&'a mut SavedState> {
+        if pointer.is_null() || !self.live.contains(&(pointer as usize)) {
+            return None;
+        }
+        // SAFETY: a live pointer from `adopt` (Box::into_raw), not freed since.
+        Some(unsafe { &mut *pointer.cast::<SavedState>() })
+    }
+
+    /// Frees the state behind `pointer`; false when it is not one of ours.
+    pub fn release(&mut self, pointer: *mut std::ffi::c_void) -> bool {
+        if !self.live.remove(&(pointer as usize)) {
+            return false;
+        }
+        // SAFETY: it was live, so it came from Box::into_raw in `adopt` and is freed once.
+        drop(unsafe { Box::from_raw(pointer.cast::<SavedState>()) });
+        true
+    }
+
+    /// Number of states not yet freed.
+    pub fn len(&self) -> usize {
+        self.live.len()
+    }
+
+    /// Whether every state handed out has been freed.
+    pub fn is_empty(&self) -> bool {
+        self.live.is_empty()
+    }
+}
+
+impl Drop for StateRegistry {
+    fn drop(&mut self) {
+        for pointer in self.live.drain() {
+            // SAFETY: live pointers came from Box::into_raw in `adopt` and were not freed.
+            drop(unsafe { Box::from_raw(pointer as *mut SavedState) });
+        }
+    }
+}
+
 /// Magic and version of the serialised state format.
 const STATE_MAGIC: &[u8; 8] = b"SCCFMUST";
 const STATE_FORMAT_VERSION: u32 = 1;
@@ -76,6 +136,8 @@ pub struct Instance {
     start_time: f64,
     stop_time: Option<f64>,
     terminated: bool,
+    /// FMU states handed out by fmi2GetFMUstate / fmi2DeSerializeFMUstate (and FMI 3's).
+    pub states: StateRegistry,
 }
 
 impl Instance {
@@ -97,6 +159,7 @@ impl Instance {
             start_time: 0.0,
             stop_time: None,
             terminated: false,
+            states: StateRegistry::default(),
         }
     }
 

@@ -167,3 +167,18 @@ def test_wrong_type_unknown_reference_and_early_step_are_errors(capsys):
     s.step(0.05)
     assert s.get("flow_front") >= 0.0, "the instance still works after refused calls"
     s.free()
+
+
+def test_a_state_is_refused_by_another_instance_and_freed_with_its_own(capsys):
+    s = Slave(FMU2, logging=True)
+    s.initialize(**QUICK)
+    s.step(0.05)
+    state = s.fmu.getFMUstate()
+    other = Slave(FMU2, instance="other", logging=True)
+    with pytest.raises(FMICallException):
+        other.fmu.setFMUstate(state)
+    assert "not made by this instance" in capsys.readouterr().out
+    other.fmu.freeInstance()
+    # `state` is never freed by the master: fmi2FreeInstance frees it (make memcheck-python
+    # would report it as definitely lost otherwise).
+    s.free()
