@@ -97,7 +97,8 @@ def write_csv(rows, path):
 
 def write_markdown(rows, path, settings, chart_name):
     def num(v, digits=2):
-        return "—" if v is None else f"{v:.{digits}f}"
+        # t200, t400 are -1 until reached
+        return "—" if v is None else ("not reached" if v < 0 else f"{v:.{digits}f}")
 
     lines = [
         "# L-box FMU against the six C mixes",
