@@ -109,7 +109,8 @@ test-importer: fmu
 		echo "installing libclang-dev for the fmi crate's bindgen build"; \
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev; \
 	fi
-	cd tests/importer && $(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
+	cd tests/importer && $(CARGO) fmt --check && \
+		$(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
 	$(IMPORTER) $(FMU2) $(FMU3)
 
 bench: build
