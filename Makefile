@@ -17,7 +17,8 @@ CTESTS     := $(patsubst tests/c/%.c,target/c/%,$(wildcard tests/c/test_*.c))
 export SCC_LIB := $(CURDIR)/$(LIB)
 export SCC_CBINDGEN := $(CBINDGEN)
 
-.PHONY: all build header check-header demo test test-rust test-c test-python lint fmu bench clean
+.PHONY: all build header check-header demo test test-rust test-c test-python test-importer lint fmu bench clean \
+	validate-fmu memcheck-python
 
 all: build
 
@@ -36,11 +37,13 @@ $(VENV)/.installed: tests/python/requirements.txt
 header: $(CBINDGEN)
 	$(CBINDGEN) --quiet --output include/scc.h
 
-## The main job: runs the default case and prints it beside the thesis's numbers.
-demo: build
+## The main job: the default mix design, then the L-box of mix 60C through the FMU with fmpy,
+## printed beside the measured and the thesis's simulated values (tools/lbox_demo.py).
+demo: fmu $(VENV)/.installed
 	$(SCC) mix design --strength 70MPa --viscosity 11
+	$(VPY) tools/lbox_demo.py
 
-test: lint test-rust test-c test-python
+test: lint test-rust test-c test-python test-importer
 	@echo "make test: all suites passed"
 
 lint:
@@ -77,6 +80,38 @@ export SCC_FMU3 := $(CURDIR)/$(FMU3)
 fmu: build
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi2.xml --binary $(LIB) --out $(FMU2)
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi3.xml --binary $(LIB) --out $(FMU3)
+
+## The FMU against the six C mixes at validation resolution (3D, 12.5 mm, both yield stresses):
+## writes docs/fmu-validation.md, .csv and .svg. Long: about an hour on 2 cores.
+VALIDATE_ARGS ?= --spacing 12.5e-3
+validate-fmu: fmu $(VENV)/.installed
+	$(VPY) tools/fmu_validate.py $(VALIDATE_ARGS)
+
+## The whole pytest suite under valgrind memcheck, FMU cases at their coarsest (SCC_FMU_COARSE=1),
+## CPython's own uninitialised-value reports suppressed; then the libscc frames are counted.
+## About 20 min on 2 cores; not part of `make test`.
+MEMCHECK_DIR := target/memcheck
+memcheck-python: fmu $(VENV)/.installed $(CBINDGEN)
+	rm -rf $(MEMCHECK_DIR) && mkdir -p $(MEMCHECK_DIR)
+	SCC_FMU_COARSE=1 PYTHONMALLOC=malloc valgrind --tool=memcheck --error-exitcode=99 \
+		--trace-children=yes --trace-children-skip='*cbindgen*,*ldconfig*' \
+		--suppressions=tests/python/valgrind-cpython.supp --leak-check=full \
+		--show-leak-kinds=definite --errors-for-leak-kinds=definite --num-callers=40 \
+		--log-file=$(MEMCHECK_DIR)/vg.%p.log \
+		$(VPY) -m pytest -q -p no:cacheprovider tests/python
+	$(PYTHON) tools/memcheck_summary.py --strict $(MEMCHECK_DIR)/vg.*.log
+
+## A second, independent importer: the `fmi` crate (rust-fmi) loads and runs both archives
+## (tests/importer, its own crate and target dir; its bindgen build needs libclang).
+IMPORTER := target/importer/release/scc-fmu-importer
+test-importer: fmu
+	@if [ -z "$$LIBCLANG_PATH" ] && ! ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/*/libclang-[0-9]*.so* >/dev/null 2>&1; then \
+		echo "installing libclang-dev for the fmi crate's bindgen build"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev; \
+	fi
+	cd tests/importer && $(CARGO) fmt --check && \
+		$(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
+	$(IMPORTER) $(FMU2) $(FMU3)
 
 bench: build
 	$(CARGO) bench

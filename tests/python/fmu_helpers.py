@@ -1,4 +1,5 @@
-"""Helpers for driving the L-box FMUs through fmpy's low-level classes."""
+"""Helpers for driving the L-box FMUs through fmpy's low-level classes, and the L-box C ABI."""
+import ctypes
 import os
 import pathlib
 import shutil
@@ -13,8 +14,10 @@ from conftest import ROOT
 FMU2 = pathlib.Path(os.environ.get("SCC_FMU2", ROOT / "fmu" / "SccLBox.fmu"))
 FMU3 = pathlib.Path(os.environ.get("SCC_FMU3", ROOT / "fmu" / "SccLBox-fmi3.fmu"))
 
-# A fast configuration: the 2D mid-plane slice at 12.5 mm, gate lifted in 0.1 s.
-QUICK = {"dimension": 2, "particle_spacing": 0.0125, "gate_lift_time": 0.1}
+# SCC_FMU_COARSE=1 (make memcheck-python): the coarsest cases, for runs under valgrind.
+COARSE = os.environ.get("SCC_FMU_COARSE") == "1"
+# A fast configuration: the 2D mid-plane slice at 12.5 mm (25 mm coarse), gate lifted in 0.1 s.
+QUICK = {"dimension": 2, "particle_spacing": 0.025 if COARSE else 0.0125, "gate_lift_time": 0.1}
 OUTPUTS = ["flow_front", "H1", "H2", "H2_H1", "t200", "t400", "volume_error", "kinetic_energy"]
 
 
@@ -75,3 +78,19 @@ class Slave:
         self.fmu.terminate()
         self.fmu.freeInstance()
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class SccLboxConfig(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in (
+        "hopper_length", "width", "hopper_height", "channel_length", "channel_height", "fill_height",
+        "yield_stress", "plastic_viscosity", "density", "gate_lift_time")] + [
+        ("bars", ctypes.c_int32), ("bar_diameter", ctypes.c_double), ("bar_x", ctypes.c_double),
+        ("particle_spacing", ctypes.c_double), ("dimension", ctypes.c_int32), ("aggregates", ctypes.c_int32),
+        ("seed", ctypes.c_uint32), ("regularisation", ctypes.c_double), ("wall_friction", ctypes.c_double),
+        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32)]
+
+
+class SccLboxObservation(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in ("time", "flow_front", "h1", "h2", "h2_h1", "t200", "t400")] + [
+        ("stopped", ctypes.c_int32), ("agg_passed", ctypes.c_uint32 * 4), ("agg_section", ctypes.c_double * 4),
+        ("kinetic_energy", ctypes.c_double), ("volume_error", ctypes.c_double)]

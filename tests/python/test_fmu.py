@@ -14,7 +14,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from conftest import ROOT
-from fmu_helpers import FMU2, FMU3, OUTPUTS, QUICK, Slave
+from fmu_helpers import FMU2, FMU3, OUTPUTS, QUICK, SccLboxConfig, SccLboxObservation, Slave
 
 BOTH = [FMU2, FMU3]
 
@@ -41,22 +41,6 @@ def test_fmi2_and_fmi3_give_the_same_numbers():
     assert a["flow_front"][-1] > 0.05, "the concrete has left the hopper"
 
 
-class SccLboxConfig(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in (
-        "hopper_length", "width", "hopper_height", "channel_length", "channel_height", "fill_height",
-        "yield_stress", "plastic_viscosity", "density", "gate_lift_time")] + [
-        ("bars", ctypes.c_int32), ("bar_diameter", ctypes.c_double), ("bar_x", ctypes.c_double),
-        ("particle_spacing", ctypes.c_double), ("dimension", ctypes.c_int32), ("aggregates", ctypes.c_int32),
-        ("seed", ctypes.c_uint32), ("regularisation", ctypes.c_double), ("wall_friction", ctypes.c_double),
-        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32)]
-
-
-class SccLboxObservation(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("time", "flow_front", "h1", "h2", "h2_h1", "t200", "t400")] + [
-        ("stopped", ctypes.c_int32), ("agg_passed", ctypes.c_uint32 * 4), ("agg_section", ctypes.c_double * 4),
-        ("kinetic_energy", ctypes.c_double), ("volume_error", ctypes.c_double)]
-
-
 def test_outputs_through_the_fmu_equal_the_direct_c_api_run(lib):
     lib.scc_lbox_new.argtypes = [ctypes.POINTER(SccLboxConfig), ctypes.POINTER(ctypes.c_void_p)]
     lib.scc_lbox_advance.argtypes = [ctypes.c_void_p, ctypes.c_double]
@@ -64,7 +48,8 @@ def test_outputs_through_the_fmu_equal_the_direct_c_api_run(lib):
     lib.scc_lbox_free.argtypes = [ctypes.c_void_p]
     config = SccLboxConfig()
     lib.scc_lbox_config_default(ctypes.byref(config))
-    config.dimension, config.particle_spacing, config.gate_lift_time = 2, 0.0125, 0.1
+    config.dimension, config.particle_spacing, config.gate_lift_time = (
+        QUICK["dimension"], QUICK["particle_spacing"], QUICK["gate_lift_time"])
     handle = ctypes.c_void_p()
     assert lib.scc_lbox_new(ctypes.byref(config), ctypes.byref(handle)) == 0
     fmu = Slave(FMU2)
@@ -101,12 +86,16 @@ def test_a_serialized_state_restores_in_another_instance_and_another_process(tmp
     s = Slave(FMU2)
     s.initialize(**QUICK)
     s.step(0.05)
-    blob = s.fmu.serializeFMUstate(s.fmu.getFMUstate())
+    state = s.fmu.getFMUstate()
+    blob = s.fmu.serializeFMUstate(state)
+    s.fmu.freeFMUstate(state)
     s.step(0.05)
     reference = s.outputs()
     other = Slave(FMU2, instance="other")
     other.initialize(**QUICK)
-    other.fmu.setFMUstate(other.fmu.deSerializeFMUstate(blob))
+    restored = other.fmu.deSerializeFMUstate(blob)
+    other.fmu.setFMUstate(restored)
+    other.fmu.freeFMUstate(restored)
     other.time = 0.05
     other.step(0.05)
     assert other.outputs() == reference
@@ -117,10 +106,13 @@ sys.path.insert(0, {str(ROOT / 'tests' / 'python')!r})
 from fmu_helpers import Slave, QUICK
 s = Slave()
 s.initialize(**QUICK)
-s.fmu.setFMUstate(s.fmu.deSerializeFMUstate(open({str(tmp_path / 'state.bin')!r}, 'rb').read()))
+state = s.fmu.deSerializeFMUstate(open({str(tmp_path / 'state.bin')!r}, 'rb').read())
+s.fmu.setFMUstate(state)
+s.fmu.freeFMUstate(state)
 s.time = 0.05
 s.step(0.05)
 print(json.dumps(s.outputs()))
+s.free()
 """
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout.strip().splitlines()[-1]) == reference
@@ -174,4 +166,19 @@ def test_wrong_type_unknown_reference_and_early_step_are_errors(capsys):
     s.initialize(**QUICK)
     s.step(0.05)
     assert s.get("flow_front") >= 0.0, "the instance still works after refused calls"
+    s.free()
+
+
+def test_a_state_is_refused_by_another_instance_and_freed_with_its_own(capsys):
+    s = Slave(FMU2, logging=True)
+    s.initialize(**QUICK)
+    s.step(0.05)
+    state = s.fmu.getFMUstate()
+    other = Slave(FMU2, instance="other", logging=True)
+    with pytest.raises(FMICallException):
+        other.fmu.setFMUstate(state)
+    assert "not made by this instance" in capsys.readouterr().out
+    other.fmu.freeInstance()
+    # `state` is never freed by the master: fmi2FreeInstance frees it (make memcheck-python
+    # would report it as definitely lost otherwise).
     s.free()
