@@ -23,13 +23,13 @@ use super::rheology::Rheology;
 use super::{Matrix, Vector};
 use rayon::prelude::*;
 
-/// Velocity a wall particle presents to fluid particle `i` in the strain rate at time n.
+/// Velocity a wall particle presents to fluid particle `i` in the strain rate at time n; the
+/// wall is given by its inward normal and its depth behind the surface.
 #[inline]
 fn ghost_velocity<const D: usize>(
     vi: &Vector<D>,
     offset: &Vector<D>,
-    normal: &Vector<D>,
-    depth: f64,
+    (normal, depth): (&Vector<D>, f64),
     wall_velocity: &Vector<D>,
     condition: WallCondition,
     spacing: f64,
@@ -74,8 +74,7 @@ pub fn shear_rates<const D: usize>(
                 let ghost = ghost_velocity(
                     &vi,
                     &list.offset[k],
-                    &walls.normal[w],
-                    walls.depth[w],
+                    (&walls.normal[w], walls.depth[w]),
                     &body.velocity_now,
                     body.condition,
                     spacing,
