@@ -364,7 +364,7 @@ typedef struct SccLboxObservation {
    */
   double time;
   /**
-   * Flow front from the gate, m.
+   * Flow front from the gate, m: the furthest the body of concrete has advanced so far.
    */
   double flow_front;
   /**

@@ -68,7 +68,7 @@ pub struct SccLboxConfig {
 pub struct SccLboxObservation {
     /// Simulated time since the gate started to rise, s.
     pub time: f64,
-    /// Flow front from the gate, m.
+    /// Flow front from the gate, m: the furthest the body of concrete has advanced so far.
     pub flow_front: f64,
     /// Mean depth at the gate end, m.
     pub h1: f64,

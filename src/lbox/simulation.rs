@@ -246,7 +246,11 @@ impl Lbox {
             Engine::Three(s) => (samples(s), s.kinetic_energy(), s.volume_error()?),
         };
         let g = &self.config.geometry;
-        let front = measure::flow_front(&fluid, g, &self.settings);
+        // The front is how far the concrete has advanced: once the body has reached a point
+        // it has been there, even when the layer behind it thins below what the
+        // instantaneous measure counts as concrete (a 2D 25 mm run lost its front to 0 once
+        // the concrete had piled up against the end wall).
+        let front = measure::flow_front(&fluid, g, &self.settings).max(self.observation.flow_front);
         let h1 = measure::h1(&fluid, g, &self.settings);
         let h2 = measure::h2(&fluid, g, &self.settings);
         self.arrivals.observe(self.time, front);
