@@ -88,7 +88,8 @@ def test_fmu_outputs_equal_a_direct_c_abi_run_of_each_mix(results, lib):
         assert lib.scc_lbox_new(ctypes.byref(config), ctypes.byref(handle)) == 0
         observation = SccLboxObservation()
         history = r["outputs"]["history"]
-        assert len(history) >= COARSE["end_time"] / COARSE["interval"], "one row per communication point"
+        # one row per communication point up to the end, or up to rest, where the FMU ends the run
+        assert len(history) >= round(r["outputs"]["time"] / COARSE["interval"]), "one row per communication point"
         for before, after in zip(history, history[1:]):
             # fmpy calls doStep(t_k, t_k+1 - t_k); the FMU advances to t_k + h
             assert lib.scc_lbox_advance(handle, before["time"] + (after["time"] - before["time"])) == 0
@@ -105,17 +106,19 @@ def test_the_front_reaches_200_mm_before_400_mm(results):
         assert 0.0 < t200 < t400 < COARSE["end_time"], (r["mix"], t200, t400)
 
 
-def test_the_passing_ratio_lies_in_zero_one(results):
+def test_the_passing_ratio_is_positive_and_bounded(results):
+    # H2/H1 may pass 1: at the slump-spread yield stresses the surge piles up against the end
+    # wall (docs/VALIDATION.md, "L-box"); it cannot pass the ratio of the box's heights.
     for r in results[0]:
         o = r["outputs"]
-        assert 0.0 < o["H2_H1"] <= 1.0, (r["mix"], o["H2_H1"])
+        assert 0.0 < o["H2_H1"] <= 0.6 / 0.15, (r["mix"], o["H2_H1"])
         assert math.isclose(o["H2_H1"], o["H2"] / o["H1"], rel_tol=1e-12)
         assert abs(o["volume_error"]) < 0.02, (r["mix"], o["volume_error"])
 
 
 def test_rest_is_reported_consistently(results):
-    # At this resolution the free surface still sloshes above the 2 mm/s rest threshold by
-    # 4 s (docs/FMU.md), so rest is not required; when declared, the run ended early.
+    # Rest (front, H1, H2 within 1 mm for 0.25 s, src/lbox/stop.rs) is not required by 4 s at
+    # this resolution; when declared, the run ended early.
     for r in results[0]:
         o = r["outputs"]
         assert o["flow_stopped"] == (o["time"] < COARSE["end_time"] - 1e-9), r["mix"]
