@@ -18,7 +18,10 @@
 //! contact area of one of the thesis's particles, `(V_p)^(2/3)` with `V_p = 12.9 l / 59568`
 //! (§7.4.2): 0.55 N s/m -> k = 1.52e4 Pa s/m. Keeping `A_p` at the thesis's resolution makes
 //! the friction a property of the steel, not of our particle size. With `k` far above
-//! `eta / depth` (~ 100 Pa s/m) this is close to no-slip; c_f = 0 gives free slip.
+//! `eta / depth` (~ 100 Pa s/m) this is close to no-slip where the concrete shears (slip
+//! length `eta / k` = 0.6 mm at 9 Pa s); c_f = 0 gives free slip. The law has no static
+//! part: a plug whose effective viscosity is large slides on the steel at the stress `k v`,
+//! however high its yield stress (docs/VALIDATION.md, "Rest").
 //!
 //! **Symmetry.** Every standard layout is mirror-symmetric about y = W/2. With `half_width` the
 //! domain is y in [0, W/2] with a free-slip wall on the symmetry plane, half the particles.
