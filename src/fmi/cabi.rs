@@ -178,8 +178,41 @@ pub fn boolean(v: Value) -> bool {
 /// with the instance.
 pub mod state {
     use super::*;
+    use crate::fmi::instance::SavedState;
 
     const FOREIGN: &str = "FMUstate was not made by this instance (or was already freed)";
+
+    /// Puts the state `make` produces into `*state`: over the state it points to, or as a new
+    /// registered one when it is NULL. A pointer this instance did not hand out is refused
+    /// before `make` runs.
+    ///
+    /// # Safety
+    /// `state` must be NULL or point to a writable pointer.
+    unsafe fn store(
+        inst: &mut Instance,
+        state: *mut *mut c_void,
+        make: impl FnOnce(&Instance) -> Result<SavedState, Status>,
+    ) -> Status {
+        if state.is_null() {
+            return inst.error("FMUstate is NULL");
+        }
+        // SAFETY: `state` is non-NULL and writable per the contract.
+        let current = unsafe { *state };
+        if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
+            return inst.error(FOREIGN);
+        }
+        match make(inst) {
+            Ok(saved) => {
+                // SAFETY: `current` is NULL or a live state of this instance.
+                match unsafe { inst.states.lookup(current) } {
+                    Some(existing) => *existing = saved,
+                    None => unsafe { *state = inst.states.adopt(saved) },
+                }
+                Status::Ok
+            }
+            Err(status) => status,
+        }
+    }
 
     /// Saves the state into a new FMU state, or overwrites the one `*state` points to.
     ///
@@ -187,25 +220,8 @@ pub mod state {
     /// `state` must be NULL or point to a writable pointer.
     pub unsafe fn get(call: &str, c: *mut c_void, state: *mut *mut c_void) -> CStatus {
         with_instance(call, c, |inst| {
-            if state.is_null() {
-                return inst.error("FMUstate is NULL");
-            }
-            // SAFETY: `state` is non-NULL and writable per the contract.
-            let current = unsafe { *state };
-            if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
-                return inst.error(FOREIGN);
-            }
-            match inst.get_state() {
-                Ok(saved) => {
-                    // SAFETY: `current` is NULL or a live state of this instance.
-                    match unsafe { inst.states.lookup(current) } {
-                        Some(existing) => *existing = saved,
-                        None => unsafe { *state = inst.states.adopt(saved) },
-                    }
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            // SAFETY: `state` is NULL or writable per the contract.
+            unsafe { store(inst, state, Instance::get_state) }
         })
     }
 
@@ -324,25 +340,8 @@ pub mod state {
             let Some(bytes) = (unsafe { array(bytes, size) }) else {
                 return inst.error("serializedState is NULL");
             };
-            if state.is_null() {
-                return inst.error("FMUstate is NULL");
-            }
-            // SAFETY: `state` is non-NULL and writable per the contract.
-            let current = unsafe { *state };
-            if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
-                return inst.error(FOREIGN);
-            }
-            match inst.deserialize(bytes) {
-                Ok(saved) => {
-                    // SAFETY: `current` is NULL or a live state of this instance.
-                    match unsafe { inst.states.lookup(current) } {
-                        Some(existing) => *existing = saved,
-                        None => unsafe { *state = inst.states.adopt(saved) },
-                    }
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            // SAFETY: `state` is NULL or writable per the contract.
+            unsafe { store(inst, state, |inst| inst.deserialize(bytes)) }
         })
     }
 }

@@ -564,28 +564,13 @@ fn print_run(r: &RunReport) {
     println!("{:<14} {:>13} {:>13} {:>13}", "", "simulated", "measured", "thesis SPH");
     let m = r.measured.as_ref();
     let t = r.thesis_sph.as_ref();
-    let or_dash = |v: Option<String>| v.unwrap_or_else(|| "-".into());
-    println!(
-        "{:<14} {:>13} {:>13} {:>13}",
-        "t200",
-        seconds(o.t200),
-        or_dash(m.map(|m| seconds(m.t200))),
-        or_dash(t.map(|t| seconds(t.t200)))
-    );
-    println!(
-        "{:<14} {:>13} {:>13} {:>13}",
-        "t400",
-        seconds(o.t400),
-        or_dash(m.map(|m| seconds(m.t400))),
-        or_dash(t.map(|t| seconds(t.t400)))
-    );
-    println!(
-        "{:<14} {:>13.3} {:>13} {:>13}",
-        "H2/H1",
-        o.h2_h1,
-        or_dash(m.map(|m| format!("{:.3}", m.h2_h1))),
-        "-"
-    );
+    let row = |label: &str, simulated: String, measured: Option<String>, thesis: Option<String>| {
+        let or_dash = |v: Option<String>| v.unwrap_or_else(|| "-".into());
+        println!("{label:<14} {simulated:>13} {:>13} {:>13}", or_dash(measured), or_dash(thesis));
+    };
+    row("t200", seconds(o.t200), m.map(|m| seconds(m.t200)), t.map(|t| seconds(t.t200)));
+    row("t400", seconds(o.t400), m.map(|m| seconds(m.t400)), t.map(|t| seconds(t.t400)));
+    row("H2/H1", format!("{:.3}", o.h2_h1), m.map(|m| format!("{:.3}", m.h2_h1)), None);
     println!("{:<14} {:>10.1} mm", "H1", o.h1 * 1e3);
     println!("{:<14} {:>10.1} mm", "H2", o.h2 * 1e3);
     println!("{:<14} {:>10.1} mm", "flow front", o.flow_front * 1e3);
