@@ -152,6 +152,23 @@ fn json_run_reports_the_mix_data_and_the_slump_yield_stress() {
     assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), 12.0);
 }
 
+/// A symmetric 3D run takes the half width with its mirror unless --full-width asks otherwise.
+#[test]
+fn full_width_doubles_the_particles_of_the_mirrored_half() {
+    let particles = |extra: &[&str]| {
+        let mut args = vec!["--json", "lbox", "run", "--spacing", "25mm", "--end-time", "0.01"];
+        args.extend(extra);
+        let o = scc(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (v["particles"].as_u64().unwrap(), v["half_width"].as_bool().unwrap())
+    };
+    let (half, mirrored) = particles(&[]);
+    let (full, full_mirrored) = particles(&["--full-width", "--wall-yield-stress", "0"]);
+    assert!(mirrored && !full_mirrored);
+    assert_eq!(full, 2 * half);
+}
+
 #[test]
 fn validate_prints_and_writes_the_table_for_a_subset_of_mixes() {
     let dir = scratch("validate");
@@ -197,7 +214,7 @@ fn validate_prints_and_writes_the_table_for_a_subset_of_mixes() {
 
 #[test]
 fn bad_arguments_are_named_and_exit_2() {
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["lbox", "run", "--mix", "99Z"], "--mix 99Z"),
         (&["lbox", "run", "--viscosity", "-1"], "--viscosity"),
         (&["lbox", "run", "--yield-stress", "abc"], "--yield-stress"),
@@ -206,6 +223,7 @@ fn bad_arguments_are_named_and_exit_2() {
         (&["lbox", "run", "--bars", "4"], "--bars"),
         (&["lbox", "run", "--dim", "2", "--bars", "3"], "--bars"),
         (&["lbox", "run", "--gate-lift-time", "nan"], "--gate-lift-time"),
+        (&["lbox", "run", "--wall-yield-stress=-3Pa"], "--wall-yield-stress"),
         (&["lbox", "run", "--dim", "2", "--aggregates"], "--aggregates"),
         (&["lbox", "validate", "--mixes", "40C,99Z"], "--mixes 99Z"),
         (&["lbox", "aggregates", "--mix", "30C"], "--mix 30C"),

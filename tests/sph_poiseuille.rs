@@ -82,7 +82,7 @@ fn navier_slip_plates_lift_the_parabola_by_the_slip_velocity() {
         let plates = Body {
             name: "plates".into(),
             motion: Motion::Fixed,
-            condition: WallCondition::NavierSlip { coefficient: k },
+            condition: WallCondition::navier(k),
         };
         let spacing = HEIGHT / layers as f64;
         let fluid = Fluid { density: RHO, rheology: Rheology::Newtonian { viscosity: ETA } };
@@ -99,6 +99,39 @@ fn navier_slip_plates_lift_the_parabola_by_the_slip_velocity() {
     let weak_slip = error(4000.0, 20);
     assert!(strong_slip < 0.04, "k = 400: L2 error {strong_slip}");
     assert!(weak_slip < 0.01, "k = 4000: L2 error {weak_slip}");
+}
+
+/// The Bingham slip law `tau_w = tau_s + k u_s` (the L-box walls, with tau_s the mix's yield
+/// stress): below the slip yield stress the plates hold as no-slip walls, above it they slip
+/// at `u_s = (tau_w - tau_s) / k`, `tau_w = rho g a` = 500 Pa fixed by the force balance.
+#[test]
+fn bingham_slip_plates_slide_only_above_the_slip_yield_stress() {
+    let a = 0.5 * HEIGHT;
+    let wall_stress = RHO * G * a;
+    let k = 400.0;
+    let error = |slip_yield_stress: f64| {
+        let plates = Body {
+            name: "plates".into(),
+            motion: Motion::Fixed,
+            condition: WallCondition::NavierSlip {
+                coefficient: k,
+                yield_stress: slip_yield_stress,
+            },
+        };
+        let spacing = HEIGHT / 20.0;
+        let fluid = Fluid { density: RHO, rheology: Rheology::Newtonian { viscosity: ETA } };
+        let scene = cases::periodic_channel_between(10.0 * spacing, HEIGHT, spacing, fluid, plates)
+            .unwrap();
+        let slip = ((wall_stress - slip_yield_stress) / k).max(0.0);
+        let e = profile_error(scene, |y| exact(y, 0.0) + slip);
+        println!("Bingham slip tau_s = {slip_yield_stress} Pa, k = {k}: L2 error {e:.2e}");
+        e
+    };
+    // Slipping at half the Navier speed (0.625 m/s), and held (tau_s twice the wall stress).
+    let sliding = error(0.5 * wall_stress);
+    let held = error(2.0 * wall_stress);
+    assert!(sliding < 0.04, "tau_s = 250 Pa: L2 error {sliding}");
+    assert!(held < 0.02, "tau_s = 1000 Pa: L2 error {held}");
 }
 
 /// The same Newtonian channel in 3D (periodic in x and y, plates in z): the viscous operator

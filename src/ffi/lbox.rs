@@ -168,6 +168,9 @@ impl TryFrom<&SccLboxConfig> for LboxConfig {
                 }
             },
             wall_friction: c.wall_friction,
+            // The C struct's layout is the contract (c-api.md): C callers get the default,
+            // the mix's own yield stress.
+            wall_slip_yield_stress: None,
             spacing: c.particle_spacing,
             dimension: match c.dimension {
                 2 => 2,

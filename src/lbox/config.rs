@@ -25,6 +25,10 @@ pub struct LboxConfig {
     pub gate_profile: LiftProfile,
     /// Kinematic friction coefficient between mix and steel, N s/m (§7.3: 0.55).
     pub wall_friction: f64,
+    /// Slip yield stress tau_s of the mix on steel, Pa: below it the walls hold (no slip),
+    /// above it they carry `tau_s + k u_s` (`sph::boundary::bingham_slip_factor`). `None`:
+    /// the mix's own yield stress, the strongest an interface layer of the mix can be.
+    pub wall_slip_yield_stress: Option<f64>,
     /// Initial particle spacing r0, m: the accuracy/speed knob.
     pub spacing: f64,
     /// 3: full 3D; 2: the vertical mid-plane slice, without bars.
@@ -50,6 +54,7 @@ impl Default for LboxConfig {
             gate_lift_time: 1.0,
             gate_profile: LiftProfile::Linear,
             wall_friction: 0.55,
+            wall_slip_yield_stress: None,
             spacing: 0.010,
             dimension: 3,
             aggregates: false,
@@ -61,6 +66,11 @@ impl Default for LboxConfig {
 }
 
 impl LboxConfig {
+    /// The slip yield stress in use, Pa.
+    pub fn slip_yield_stress(&self) -> f64 {
+        self.wall_slip_yield_stress.unwrap_or(self.yield_stress)
+    }
+
     /// Checks every field; the message names the one to fix.
     pub fn validate(&self) -> Result<()> {
         self.geometry.validate()?;
@@ -70,6 +80,9 @@ impl LboxConfig {
         check::positive("regularisation m", self.regularisation)?;
         check::non_negative("gate_lift_time", self.gate_lift_time)?;
         check::non_negative("wall_friction", self.wall_friction)?;
+        if let Some(tau_s) = self.wall_slip_yield_stress {
+            check::non_negative("wall_slip_yield_stress", tau_s)?;
+        }
         check::positive("particle_spacing", self.spacing)?;
         check::positive("end_time", self.end_time)?;
         if self.dimension != 2 && self.dimension != 3 {

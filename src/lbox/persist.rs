@@ -28,6 +28,7 @@ pub fn config_to_bytes(c: &LboxConfig) -> Vec<u8> {
         c.wall_friction,
         c.spacing,
         c.end_time,
+        c.wall_slip_yield_stress.unwrap_or(f64::NAN),
     ] {
         w.f64(v);
     }
@@ -43,7 +44,7 @@ pub fn config_to_bytes(c: &LboxConfig) -> Vec<u8> {
 /// The configuration back from [`config_to_bytes`], validated.
 pub fn config_from_bytes(bytes: &[u8]) -> Result<LboxConfig> {
     let mut r = Reader::new(bytes);
-    let mut f = [0.0; 17];
+    let mut f = [0.0; 18];
     for v in f.iter_mut() {
         *v = r.f64()?;
     }
@@ -76,6 +77,7 @@ pub fn config_from_bytes(bytes: &[u8]) -> Result<LboxConfig> {
         gate_lift_time: f[13],
         gate_profile,
         wall_friction: f[14],
+        wall_slip_yield_stress: (!f[17].is_nan()).then_some(f[17]),
         spacing: f[15],
         dimension,
         aggregates,
@@ -94,6 +96,8 @@ mod tests {
     #[test]
     fn a_configuration_round_trips_and_truncation_is_an_error() {
         let c = LboxConfig { yield_stress: 42.0, seed: 99, aggregates: true, ..Default::default() };
+        assert_eq!(config_from_bytes(&config_to_bytes(&c)).unwrap(), c);
+        let c = LboxConfig { wall_slip_yield_stress: Some(7.5), ..c };
         let bytes = config_to_bytes(&c);
         assert_eq!(config_from_bytes(&bytes).unwrap(), c);
         assert!(config_from_bytes(&bytes[..bytes.len() - 1]).is_err());

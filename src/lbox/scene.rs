@@ -19,12 +19,25 @@
 //! (§7.4.2): 0.55 N s/m -> k = 1.52e4 Pa s/m. Keeping `A_p` at the thesis's resolution makes
 //! the friction a property of the steel, not of our particle size. With `k` far above
 //! `eta / depth` (~ 100 Pa s/m) this is close to no-slip where the concrete shears (slip
-//! length `eta / k` = 0.6 mm at 9 Pa s); c_f = 0 gives free slip. The law has no static
-//! part: a plug whose effective viscosity is large slides on the steel at the stress `k v`,
-//! however high its yield stress (docs/VALIDATION.md, "Rest").
+//! length `eta / k` = 0.6 mm at 9 Pa s); c_f = 0 gives free slip.
+//!
+//! **Slip yield stress.** The thesis's law has no static part: a plug, whose effective
+//! viscosity is huge, slides on the steel at the stress `k v` however high its yield stress,
+//! so a stiff mix never came to rest (measured: 2D, 25 mm, tau_y = 20 kPa, still moving at
+//! cm/s after 4 s). The walls therefore carry the Bingham slip law of a paste interface,
+//! `tau_w = tau_s + k u_s` while sliding and no slip while the wall stress is below `tau_s`
+//! (`sph::boundary::bingham_slip_factor`). By default `tau_s` is the mix's own yield stress,
+//! the upper bound: the interface cannot be stronger than the mix, and a concrete that
+//! shears at the wall yields there anyway. `LboxConfig::wall_slip_yield_stress` (CLI
+//! `--wall-yield-stress`) sets another value; 0 is the thesis's law.
 //!
 //! **Symmetry.** Every standard layout is mirror-symmetric about y = W/2. With `half_width` the
-//! domain is y in [0, W/2] with a free-slip wall on the symmetry plane, half the particles.
+//! fluid is y in [0, W/2], half the particles, and the plane y = W/2 is a mirror
+//! (`sph::neighbours::Mirror`): each particle near it sees the images of its neighbours, so
+//! the half box computes the full box's symmetric flow. The floor, gate, hopper back wall
+//! and end wall run on across the plane by a wall depth, as they do in the full box, for the
+//! images to see. (A first version closed the half box with a free-slip wall of dummy
+//! particles; it changed t400 by 11 % and H2/H1 by 0.12 at 16.7 mm, docs/BENCHMARKS.md.)
 
 use crate::Result;
 use crate::lbox::config::LboxConfig;
@@ -91,7 +104,10 @@ pub fn build<const D: usize>(config: &LboxConfig, half_width: bool) -> Result<Sc
         Rheology::bingham(config.plastic_viscosity, config.yield_stress, config.regularisation);
     let mut scene = Scene::<D>::new(r0, Fluid { density: config.density, rheology })?;
     let friction = if config.wall_friction > 0.0 {
-        WallCondition::NavierSlip { coefficient: navier_coefficient(config.wall_friction) }
+        WallCondition::NavierSlip {
+            coefficient: navier_coefficient(config.wall_friction),
+            yield_stress: config.slip_yield_stress(),
+        }
     } else {
         WallCondition::FreeSlip
     };
@@ -107,7 +123,10 @@ pub fn build<const D: usize>(config: &LboxConfig, half_width: bool) -> Result<Sc
     debug_assert_eq!(gate_body, GATE_BODY);
 
     let (lh, l, hh, hc) = (g.hopper_length, g.channel_length, g.hopper_height, g.channel_height);
-    let w = if half_width && D == 3 { 0.5 * g.width } else { g.width };
+    let half = half_width && D == 3;
+    let w = if half { 0.5 * g.width } else { g.width };
+    // Blocks that span the width: in the half box they run on across the plane.
+    let across = if half { w + t } else { w };
     let up = Some(point::<D>(0.0, 0.0, 1.0));
     // Floor (under the side walls too), hopper back wall, end wall (between the side walls,
     // so that no two blocks put particles in the same place).
@@ -115,10 +134,15 @@ pub fn build<const D: usize>(config: &LboxConfig, half_width: bool) -> Result<Sc
     scene.wall_box(
         walls,
         point(-lh - t, 0.0, 0.0),
-        point(-lh, w, hh),
+        point(-lh, across, hh),
         Some(point(1.0, 0.0, 0.0)),
     )?;
-    scene.wall_box(walls, point(l, 0.0, 0.0), point(l + t, w, hc), Some(point(-1.0, 0.0, 0.0)))?;
+    scene.wall_box(
+        walls,
+        point(l, 0.0, 0.0),
+        point(l + t, across, hc),
+        Some(point(-1.0, 0.0, 0.0)),
+    )?;
     if D == 3 {
         // Side walls: the hopper part to the hopper height, the channel part to its height.
         let side = |scene: &mut Scene<D>, body, y0: f64, y1: f64, ny: f64| -> Result<()> {
@@ -128,19 +152,14 @@ pub fn build<const D: usize>(config: &LboxConfig, half_width: bool) -> Result<Sc
             Ok(())
         };
         side(&mut scene, walls, -t, 0.0, 1.0)?;
-        if half_width {
-            let mirror = scene.add_body(Body {
-                name: "symmetry plane".into(),
-                motion: Motion::Fixed,
-                condition: WallCondition::FreeSlip,
-            })?;
-            side(&mut scene, mirror, w, w + t, -1.0)?;
-        } else {
+        if !half {
             side(&mut scene, walls, w, w + t, -1.0)?;
         }
         let radius = 0.5 * g.bar_diameter;
         for y in g.bar_centres_y() {
-            if !half_width || y - radius < w {
+            // In the half box a bar is built if any of it is within a wall depth of the
+            // plane: the images see it as the full box's bar on the far side.
+            if !half || y - radius < w + t {
                 scene.cylinder(walls, [g.bar_x, y], radius, 0.0, hc, WALL_LAYERS)?;
             }
         }
@@ -149,11 +168,14 @@ pub fn build<const D: usize>(config: &LboxConfig, half_width: bool) -> Result<Sc
     scene.wall_box(
         gate_body,
         point(0.0, 0.0, 0.0),
-        point(t, w, hh),
+        point(t, across, hh),
         Some(point(-1.0, 0.0, 0.0)),
     )?;
     // The concrete at rest in the hopper.
     scene.fluid_box(point(-lh, 0.0, 0.0), point(0.0, w, g.fill_height))?;
+    if half {
+        scene.set_mirror(1, w)?;
+    }
     let margin = 0.25 * l;
     scene.set_domain(
         point(-lh - 2.0 * t, -2.0 * t, -2.0 * t),

@@ -46,7 +46,7 @@ struct Stones {
 }
 
 /// Version of [`Lbox::save`]'s byte layout.
-const LBOX_STATE_VERSION: u32 = 2;
+const LBOX_STATE_VERSION: u32 = 3;
 
 /// Mortar velocity and effective viscosity at a point: Shepard-normalised kernel averages over
 /// the fluid particles within one support (None where there is no fluid).
@@ -285,6 +285,11 @@ impl Lbox {
             volume_error,
         };
         Ok(())
+    }
+
+    /// When the flow was declared at rest (s), if it has been (`lbox::stop`).
+    pub fn rest_time(&self) -> Option<f64> {
+        self.stop.stopped_at()
     }
 
     /// Advances to `t_end` (s), measuring every [`SAMPLE_INTERVAL`] and calling `progress`

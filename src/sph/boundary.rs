@@ -38,11 +38,45 @@ pub enum WallCondition {
     NoSlip,
     /// No shear stress.
     FreeSlip,
-    /// Wall shear stress `k * slip velocity`, `k` in Pa s/m (N s/m^3).
+    /// Wall shear stress `tau_s + k * slip velocity` while the wall slips, and no slip while
+    /// the stress stays below `tau_s` (see [`navier_effective_coefficient`]).
     NavierSlip {
         /// Friction coefficient k (Pa s/m).
         coefficient: f64,
+        /// Slip yield stress tau_s (Pa): the static part; 0 gives the pure Navier law.
+        yield_stress: f64,
     },
+}
+
+impl WallCondition {
+    /// The Navier law without a static part.
+    pub fn navier(coefficient: f64) -> Self {
+        WallCondition::NavierSlip { coefficient, yield_stress: 0.0 }
+    }
+}
+
+/// Slip speed (m/s) below which the slip yield stress is regularised: the analogue of the
+/// Papanastasiou exponent for the wall. A stuck wall creeps at most at this speed (the held
+/// stress is below `tau_s`, so `u_s = tau / k_eff < SLIP_REGULARISATION_SPEED`).
+pub const SLIP_REGULARISATION_SPEED: f64 = 1e-4;
+
+/// Effective Navier coefficient (Pa s/m) of the Bingham slip law `tau_w = tau_s + k u_s`
+/// (the wall law of a paste lubrication layer measured by tribometers, Kaplan 2000, Feys et
+/// al. 2014) at slip speed `u_s`, regularised like Eq. 3.5:
+/// `k_eff = k + tau_s (1 - exp(-u_s / u_0)) / u_s`. For `u_s >> u_0` the stress is
+/// `tau_s + k u_s`; as `u_s -> 0`, `k_eff -> k + tau_s / u_0`, the slip length `mu / k_eff`
+/// shrinks to nothing and the wall holds like a no-slip wall. Without the static part a plug,
+/// whose viscosity is huge, slides on the wall at the stress `k u_s` however high its yield
+/// stress, and never comes to rest.
+#[inline]
+pub fn navier_effective_coefficient(coefficient: f64, yield_stress: f64, slip_speed: f64) -> f64 {
+    if yield_stress <= 0.0 {
+        return coefficient;
+    }
+    let u0 = SLIP_REGULARISATION_SPEED;
+    let x = slip_speed / u0;
+    let static_part = if x < 1e-8 { 1.0 / u0 } else { -(-x).exp_m1() / slip_speed };
+    coefficient + yield_stress * static_part
 }
 
 /// A displacement (m) and velocity (m/s) as functions of time (s).
@@ -187,6 +221,39 @@ pub fn navier_slip_factor(
     (d + wall_depth) / (d + slip_length)
 }
 
+/// Ghost factor of the Bingham slip law `tau_w = tau_s + k u_s` seen by a fluid particle at
+/// distance `d_i` from the wall that moves at `speed` tangentially relative to it.
+///
+/// The wall slip speed comes from the stress balance of the linear near-wall profile that
+/// the ghost extrapolation assumes, `mu (u_i - u_s) / d_i = tau_s + k u_s`:
+/// `u_s = (mu u_i - d_i tau_s) / (mu + d_i k)`, and 0 (stuck) where that is negative, i.e.
+/// where the stress `mu u_i / d_i` the wall would have to hold at no slip is below `tau_s`.
+/// Reading the slip from `u_i` directly instead would overestimate it by the shear across
+/// `d_i` (10 % in the slip-Poiseuille test). `tau_s = 0` is [`navier_slip_factor`] with
+/// `b = mu / k`.
+#[inline]
+pub fn bingham_slip_factor(
+    wall_depth: f64,
+    fluid_distance: f64,
+    spacing: f64,
+    (viscosity, speed): (f64, f64),
+    coefficient: f64,
+    yield_stress: f64,
+) -> f64 {
+    let k = if yield_stress > 0.0 {
+        let d = fluid_distance.max(0.5 * spacing);
+        let slip = if viscosity.is_finite() {
+            ((viscosity * speed - d * yield_stress) / (viscosity + d * coefficient)).max(0.0)
+        } else {
+            speed
+        };
+        navier_effective_coefficient(coefficient, yield_stress, slip)
+    } else {
+        coefficient
+    };
+    navier_slip_factor(wall_depth, fluid_distance, spacing, viscosity / k)
+}
+
 /// Kernel-averaged Adami pressure of wall particles:
 /// `p_w = (sum_f p_f W_wf + rho (g - a_w) . sum_f (x_w - x_f) W_wf) / sum_f W_wf`, or 0
 /// for a wall particle with no fluid within the kernel support.
@@ -260,6 +327,29 @@ mod tests {
             assert!((numeric - m.velocity(t)).norm() < 1e-6, "t = {t}");
         }
         assert!((m.displacement(1.0)[1] - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_slip_yield_stress_holds_a_slow_wall_and_adds_tau_s_to_a_fast_one() {
+        let (k, tau_s) = (1.0e4, 500.0);
+        assert_eq!(navier_effective_coefficient(k, 0.0, 0.3), k);
+        // Stuck: the regularised limit, continuous with the tiny-speed values.
+        let stuck = navier_effective_coefficient(k, tau_s, 0.0);
+        assert!((stuck - (k + tau_s / SLIP_REGULARISATION_SPEED)).abs() < 1e-9 * stuck);
+        let tiny = navier_effective_coefficient(k, tau_s, 1e-14);
+        assert!((tiny - stuck).abs() < 1e-6 * stuck);
+        // Sliding fast: the stress is tau_s + k u_s.
+        let u = 0.5;
+        let stress = navier_effective_coefficient(k, tau_s, u) * u;
+        assert!((stress - (tau_s + k * u)).abs() < 1e-9 * stress);
+        // The stress grows monotonically with the slip speed.
+        let mut last = 0.0;
+        for i in 1..200 {
+            let u = 1e-6 * 1.1f64.powi(i);
+            let s = navier_effective_coefficient(k, tau_s, u) * u;
+            assert!(s > last);
+            last = s;
+        }
     }
 
     #[test]

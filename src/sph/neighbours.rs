@@ -18,16 +18,51 @@ use super::kernel::Wendland;
 use crate::{Error, Result};
 use rayon::prelude::*;
 
-/// Periodic axes of the domain: `Some((lower bound, length))` for a periodic axis.
+/// The topology of the domain: periodic axes, and an optional mirror plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Periodicity<const D: usize> {
     /// Per axis, `Some((lower, length))` when the axis is periodic.
     pub axes: [Option<(f64, f64)>; D],
+    /// A symmetry plane that bounds the fluid from above on its axis.
+    pub mirror: Option<Mirror>,
+}
+
+/// A symmetry plane `x[axis] = plane` with the fluid on its lower side. Every fluid particle
+/// within a kernel support of it has a mirror image: a neighbour at the reflected position
+/// with the reflected velocity and the same pressure and viscosity. This is the exact
+/// discrete reflection of a flow that is symmetric about the plane, so a half-width run
+/// sees the same neighbourhoods as the full width (a wall of free-slip dummy particles would
+/// not: their lattice, their missing viscous coupling and their pressure mirror differ from
+/// the fluid they stand for).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mirror {
+    /// Normal axis of the plane.
+    pub axis: usize,
+    /// Its coordinate, m.
+    pub plane: f64,
+}
+
+impl Mirror {
+    /// The reflection of `x` in the plane.
+    #[inline]
+    pub fn reflect<const D: usize>(&self, x: &Vector<D>) -> Vector<D> {
+        let mut y = *x;
+        y[self.axis] = 2.0 * self.plane - x[self.axis];
+        y
+    }
+
+    /// The reflection of a vector (velocity, offset direction): the normal component flips.
+    #[inline]
+    pub fn reflect_vector<const D: usize>(&self, v: &Vector<D>) -> Vector<D> {
+        let mut w = *v;
+        w[self.axis] = -v[self.axis];
+        w
+    }
 }
 
 impl<const D: usize> Default for Periodicity<D> {
     fn default() -> Self {
-        Periodicity { axes: [None; D] }
+        Periodicity { axes: [None; D], mirror: None }
     }
 }
 
@@ -51,6 +86,18 @@ impl<const D: usize> Periodicity<D> {
             if let Some((lower, length)) = *p {
                 x[axis] = lower + (x[axis] - lower).rem_euclid(length);
             }
+        }
+    }
+
+    /// Brings a particle that crossed the mirror plane back to its image (position and
+    /// velocity), as the symmetric flow's partner would cross in the other direction.
+    #[inline]
+    pub fn reflect_back(&self, x: &mut Vector<D>, v: &mut Vector<D>) {
+        if let Some(m) = self.mirror
+            && x[m.axis] > m.plane
+        {
+            *x = m.reflect(x);
+            *v = m.reflect_vector(v);
         }
     }
 
@@ -241,6 +288,11 @@ pub struct NeighbourList<const D: usize> {
     /// Shao-Lo Laplacian weight `a_ij = -2 V_j F r^2 / ((r^2 + 0.01 h^2) c) >= 0`, with `c` the
     /// lattice calibration of `Wendland::lattice_laplacian_moment`.
     pub laplacian: Vec<f64>,
+    /// Whether the pair's neighbour is the mirror image of fluid particle `index` (its
+    /// velocity is then seen reflected, [`NeighbourList::seen_velocity`]).
+    pub image: Vec<bool>,
+    /// The mirror of the images, if any.
+    pub mirror: Option<Mirror>,
 }
 
 /// Particles handled per parallel task when building lists; fixed so results do not
@@ -266,7 +318,11 @@ impl<const D: usize> NeighbourList<D> {
             count: Vec<(usize, usize)>,
             index: Vec<u32>,
             offset: Vec<Vector<D>>,
+            image: Vec<bool>,
         }
+        let support = kernel.support();
+        // Images closer than this to their particle are the particle sitting on the plane.
+        let coincident2 = 1e-12 * support2;
         let chunks: Vec<Chunk<D>> = (0..fluid_count.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
@@ -275,6 +331,7 @@ impl<const D: usize> NeighbourList<D> {
                     count: Vec::with_capacity(range.len()),
                     index: Vec::new(),
                     offset: Vec::new(),
+                    image: Vec::new(),
                 };
                 for i in range {
                     let xi = positions[i];
@@ -289,9 +346,25 @@ impl<const D: usize> NeighbourList<D> {
                             if r.norm_squared() < support2 {
                                 chunk.index.push(j as u32);
                                 chunk.offset.push(r);
+                                chunk.image.push(false);
                             }
                         });
                         if g == 0 {
+                            if let Some(m) = periodicity.mirror
+                                && m.plane - xi[m.axis] < support
+                            {
+                                // The images of the fluid near the plane: the originals
+                                // around the reflection of x_i (self-image included).
+                                grid.for_each_candidate(&m.reflect(&xi), |j| {
+                                    let r = periodicity.difference(&xi, &m.reflect(&positions[j]));
+                                    let r2 = r.norm_squared();
+                                    if r2 < support2 && r2 > coincident2 {
+                                        chunk.index.push(j as u32);
+                                        chunk.offset.push(r);
+                                        chunk.image.push(true);
+                                    }
+                                });
+                            }
                             fluid_pairs = chunk.index.len() - before;
                         }
                     }
@@ -309,6 +382,8 @@ impl<const D: usize> NeighbourList<D> {
             kernel: Vec::new(),
             gradient: Vec::new(),
             laplacian: Vec::new(),
+            image: Vec::with_capacity(pairs),
+            mirror: periodicity.mirror,
         };
         let mut at = 0;
         for chunk in chunks {
@@ -319,6 +394,7 @@ impl<const D: usize> NeighbourList<D> {
             }
             list.index.extend_from_slice(&chunk.index);
             list.offset.extend_from_slice(&chunk.offset);
+            list.image.extend_from_slice(&chunk.image);
         }
         list.start.push(at);
         let geometry: Vec<(f64, f64, f64)> = list
@@ -372,7 +448,23 @@ impl<const D: usize> NeighbourList<D> {
     /// Bytes held by the list.
     pub fn memory_bytes(&self) -> usize {
         let pairs = self.index.len();
-        pairs * (4 + 8 * D + 8 * 3) + 16 * self.start.len()
+        pairs * (4 + 8 * D + 8 * 3 + 1) + 16 * self.start.len()
+    }
+
+    /// The velocity that fluid pair `k` presents, given its particle's velocity `v`: `v`
+    /// itself, or its reflection for a mirror image.
+    #[inline]
+    pub fn seen_velocity(&self, k: usize, v: &Vector<D>) -> Vector<D> {
+        match self.mirror {
+            Some(m) if self.image[k] => m.reflect_vector(v),
+            _ => *v,
+        }
+    }
+
+    /// Whether fluid pair `k` of particle `i` is `i`'s own mirror image.
+    #[inline]
+    pub fn is_self_image(&self, i: usize, k: usize) -> bool {
+        self.image[k] && self.index[k] as usize == i
     }
 }
 
@@ -407,7 +499,8 @@ mod tests {
     fn grid_finds_exactly_the_brute_force_neighbours() {
         let positions = scattered(600);
         let kernel = Wendland::<2>::new(0.1);
-        for periodicity in [Periodicity::default(), Periodicity { axes: [Some((0.0, 3.0)), None] }]
+        for periodicity in
+            [Periodicity::default(), Periodicity { axes: [Some((0.0, 3.0)), None], mirror: None }]
         {
             let grid = CellGrid::build(&positions, 0..600, kernel.support(), &periodicity).unwrap();
             let list = NeighbourList::build(&positions, 600, &[&grid], &kernel, 0.01, &periodicity);
@@ -437,7 +530,49 @@ mod tests {
     #[test]
     fn short_periodic_axis_is_refused() {
         let positions = scattered(10);
-        let p = Periodicity { axes: [Some((0.0, 0.5)), None] };
+        let p = Periodicity { axes: [Some((0.0, 0.5)), None], mirror: None };
         assert!(CellGrid::build(&positions, 0..10, 0.2, &p).is_err());
+    }
+
+    #[test]
+    fn mirror_images_are_the_neighbours_of_the_reflected_cloud() {
+        // Particles below the plane y = 2; the list with the mirror must hold exactly the
+        // brute-force neighbours among originals and their reflections.
+        let positions: Vec<Vector<2>> =
+            scattered(500).into_iter().filter(|x| x[1] < 2.0 - 1e-6).collect();
+        let n = positions.len();
+        let kernel = Wendland::<2>::new(0.1);
+        let mirror = Mirror { axis: 1, plane: 2.0 };
+        let p = Periodicity { mirror: Some(mirror), ..Default::default() };
+        let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
+        let list = NeighbourList::build(&positions, n, &[&grid], &kernel, 0.01, &p);
+        let mut images_seen = 0;
+        for i in 0..n {
+            let mut found: Vec<(usize, bool)> =
+                list.pairs(i).map(|k| (list.index[k] as usize, list.image[k])).collect();
+            found.sort_by_key(|&(j, image)| (j, image));
+            let mut expected: Vec<(usize, bool)> = Vec::new();
+            for (j, x) in positions.iter().enumerate() {
+                if j != i && (positions[i] - x).norm() < kernel.support() {
+                    expected.push((j, false));
+                }
+                if (positions[i] - mirror.reflect(x)).norm() < kernel.support() {
+                    expected.push((j, true));
+                }
+            }
+            expected.sort_by_key(|&(j, image)| (j, image));
+            assert_eq!(found, expected, "particle {i}");
+            for k in list.pairs(i) {
+                let j = list.index[k] as usize;
+                let xj = if list.image[k] { mirror.reflect(&positions[j]) } else { positions[j] };
+                assert!((list.offset[k] - (positions[i] - xj)).norm() < 1e-12);
+            }
+            images_seen += found.iter().filter(|f| f.1).count();
+        }
+        assert!(images_seen > 50, "the test must exercise images: {images_seen}");
+        // A reflected velocity flips its normal component only.
+        let k = (0..list.index.len()).find(|&k| list.image[k]).unwrap();
+        let v = list.seen_velocity(k, &Vector::<2>::new(1.0, 2.0));
+        assert_eq!(v, Vector::<2>::new(1.0, -2.0));
     }
 }

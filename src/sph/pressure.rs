@@ -88,9 +88,8 @@ pub fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>) -> 
             let b = Matrix::<D>::identity();
             let mut divergence = 0.0;
             for k in list.fluid_pairs(i) {
-                let j = list.index[k] as usize;
-                divergence +=
-                    (problem.velocity[j] - vi).dot(&(b * list.offset[k])) * list.gradient[k];
+                let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
+                divergence += (vj - vi).dot(&(b * list.offset[k])) * list.gradient[k];
             }
             for k in list.wall_pairs(i) {
                 let (w, body) = walls.of(list.index[k] as usize);

@@ -74,7 +74,13 @@ pub fn separate_close_pairs<const D: usize>(
             let mut touched = false;
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                let r = periodicity.difference(&positions[i], &positions[j]);
+                let (xj, vj) = match periodicity.mirror {
+                    Some(m) if list.image[k] => {
+                        (m.reflect(&positions[j]), m.reflect_vector(&velocities[j]))
+                    }
+                    _ => (positions[j], velocities[j]),
+                };
+                let r = periodicity.difference(&positions[i], &xj);
                 let distance = r.norm();
                 if distance >= limit {
                     continue;
@@ -88,7 +94,7 @@ pub fn separate_close_pairs<const D: usize>(
                     if norm > 0.0 { old / norm } else { continue }
                 };
                 dx += direction * (0.5 * (limit - distance));
-                let approach = (velocities[i] - velocities[j]).dot(&direction);
+                let approach = (velocities[i] - vj).dot(&direction);
                 if approach < 0.0 {
                     dv -= direction * (0.5 * approach);
                 }
@@ -103,6 +109,7 @@ pub fn separate_close_pairs<const D: usize>(
             positions[i] += dx;
             periodicity.wrap(&mut positions[i]);
             velocities[i] += dv;
+            periodicity.reflect_back(&mut positions[i], &mut velocities[i]);
             moved += 1;
         }
     }
@@ -154,7 +161,7 @@ mod tests {
         ];
         let momentum: Vector<2> = velocities.iter().sum();
         let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity { axes: [None, None] };
+        let p = Periodicity { axes: [None, None], mirror: None };
         let grid = CellGrid::build(&positions, 0..3, kernel.support(), &p).unwrap();
         let list = NeighbourList::build(&positions, 3, &[&grid], &kernel, r0 * r0, &p);
         let moved = separate_close_pairs(&list, &p, &mut positions, &mut velocities, r0);

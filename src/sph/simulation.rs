@@ -516,6 +516,11 @@ impl<const D: usize> Simulation<D> {
             dt,
             self.scene.spacing,
         );
+        if self.scene.periodicity.mirror.is_some() {
+            positions.par_iter_mut().zip(velocities.par_iter_mut()).for_each(|(x, v)| {
+                self.scene.periodicity.reflect_back(x, v);
+            });
+        }
         if let Some(bad) = velocities.iter().position(|v| !v.iter().all(|c| c.is_finite())) {
             return Err(Error::NotConverged(format!(
                 "fluid particle {} has a non-finite velocity at t = {:.6} s: the state is invalid",

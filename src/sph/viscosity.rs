@@ -16,7 +16,7 @@
 //! `v_n`, `gamma_dot = sqrt(2 D:D)`, `D = (grad v + grad v^T) / 2` with the Bonet-Lok corrected
 //! gradient. Walls act through ghost velocities (`boundary`).
 
-use super::boundary::{WallCondition, Walls, navier_slip_factor, no_slip_factor};
+use super::boundary::{WallCondition, Walls, bingham_slip_factor, no_slip_factor};
 use super::linear_solver::{SolveReport, conjugate_gradient};
 use super::neighbours::NeighbourList;
 use super::rheology::Rheology;
@@ -41,11 +41,19 @@ fn ghost_velocity<const D: usize>(
             vi - (vi - wall_velocity) * beta
         }
         WallCondition::FreeSlip => *vi,
-        WallCondition::NavierSlip { coefficient } => {
+        WallCondition::NavierSlip { coefficient, yield_stress } => {
             let distance = offset.dot(normal) - depth;
-            let beta = navier_slip_factor(depth, distance, spacing, viscosity / coefficient);
             let slip = vi - wall_velocity;
-            vi - (slip - normal * normal.dot(&slip)) * beta
+            let tangential = slip - normal * normal.dot(&slip);
+            let beta = bingham_slip_factor(
+                depth,
+                distance,
+                spacing,
+                (viscosity, tangential.norm()),
+                coefficient,
+                yield_stress,
+            );
+            vi - tangential * beta
         }
     }
 }
@@ -66,8 +74,8 @@ pub fn shear_rates<const D: usize>(
             let vi = velocity[i];
             let mut grad = Matrix::<D>::zeros();
             for k in list.fluid_pairs(i) {
-                let j = list.index[k] as usize;
-                grad += (velocity[j] - vi) * (list.offset[k] * list.gradient[k]).transpose();
+                let vj = list.seen_velocity(k, &velocity[list.index[k] as usize]);
+                grad += (vj - vi) * (list.offset[k] * list.gradient[k]).transpose();
             }
             for k in list.wall_pairs(i) {
                 let (w, body) = walls.of(list.index[k] as usize);
@@ -133,11 +141,19 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
             (list.laplacian[k] * problem.viscosity[i] * beta, 0.0)
         }
         WallCondition::FreeSlip => (0.0, 0.0),
-        WallCondition::NavierSlip { coefficient } => {
+        WallCondition::NavierSlip { coefficient, yield_stress } => {
             let distance = list.offset[k].dot(normal) - problem.walls.depth[w];
-            let slip_length = problem.viscosity[i] / coefficient;
-            let beta =
-                navier_slip_factor(problem.walls.depth[w], distance, problem.spacing, slip_length);
+            // Picard-lagged like the viscosity: the slip speed of v_n against the wall at n+1.
+            let slip = problem.velocity[i] - body.velocity_next;
+            let slip_speed = (slip - normal * normal.dot(&slip)).norm();
+            let beta = bingham_slip_factor(
+                problem.walls.depth[w],
+                distance,
+                problem.spacing,
+                (problem.viscosity[i], slip_speed),
+                coefficient,
+                yield_stress,
+            );
             (0.0, list.laplacian[k] * problem.viscosity[i] * beta)
         }
     }
@@ -163,7 +179,12 @@ pub fn solve<const D: usize>(
             let mut diagonal = Vector::<D>::repeat(1.0);
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                diagonal += Vector::<D>::repeat(scale * list.laplacian[k] * pair_viscosity(i, j));
+                let weight = scale * list.laplacian[k] * pair_viscosity(i, j);
+                match list.mirror {
+                    // `v_i - R v_i` has only the normal component, twice.
+                    Some(m) if list.is_self_image(i, k) => diagonal[m.axis] += 2.0 * weight,
+                    _ => diagonal += Vector::<D>::repeat(weight),
+                }
             }
             let mut rhs = problem.velocity[i] + problem.gravity * problem.dt;
             for k in list.wall_pairs(i) {
@@ -191,7 +212,8 @@ pub fn solve<const D: usize>(
             let mut sum = vi;
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                sum += (vi - v[j]) * (scale * list.laplacian[k] * pair_viscosity(i, j));
+                let vj = list.seen_velocity(k, &v[j]);
+                sum += (vi - vj) * (scale * list.laplacian[k] * pair_viscosity(i, j));
             }
             for k in list.wall_pairs(i) {
                 let (no_slip, friction) = wall_weights(problem, i, k);

@@ -125,6 +125,10 @@ pub struct SceneArgs {
     /// Kinematic wall friction c_f between mix and steel, N s/m (thesis §7.3: 0.55).
     #[arg(long, value_parser = friction)]
     friction: Option<f64>,
+    /// Slip yield stress of the mix on steel, Pa: the walls hold below it [default: the
+    /// mix's yield stress; 0 gives the pure Navier law of the thesis].
+    #[arg(long, value_parser = stress)]
+    wall_yield_stress: Option<f64>,
     /// Papanastasiou regularisation exponent m of Eq. 3.5, s.
     #[arg(long, value_parser = regularisation)]
     regularisation: Option<f64>,
@@ -158,6 +162,7 @@ impl SceneArgs {
             end_time: self.end_time.unwrap_or(d.end_time),
             stop_when_at_rest: !self.no_stop,
             wall_friction: self.friction.unwrap_or(d.wall_friction),
+            wall_slip_yield_stress: self.wall_yield_stress,
             regularisation: self.regularisation.unwrap_or(d.regularisation),
             seed: self.seed.unwrap_or(d.seed),
             spacing: spacing.unwrap_or(d.spacing),
@@ -208,6 +213,10 @@ pub struct RunArgs {
     /// Track the coarse aggregates >= 8 mm (3D, full width).
     #[arg(long)]
     aggregates: bool,
+    /// Simulate the full width even where the layout is symmetric (by default a symmetric
+    /// 3D run simulates half of it with a mirror plane: half the particles, the same flow).
+    #[arg(long)]
+    full_width: bool,
     #[command(flatten)]
     scene: SceneArgs,
     /// Write the time series of every measurement (one row per 5 ms sample) as CSV.
@@ -271,6 +280,7 @@ fn name_flag(message: String) -> String {
     const FLAGS: &[(&str, &str)] = &[
         ("particle_spacing", "--spacing"),
         ("gate_lift_time", "--gate-lift-time"),
+        ("wall_slip_yield_stress", "--wall-yield-stress"),
         ("yield_stress", "--yield-stress"),
         ("plastic_viscosity", "--viscosity"),
         ("regularisation", "--regularisation"),
@@ -387,6 +397,8 @@ struct RunReport {
     particles: usize,
     half_width: bool,
     wall_time: f64,
+    /// When rest was declared (s); `None` while the flow moves.
+    rest_time: Option<f64>,
     result: LboxObservation,
     measured: Option<Measured>,
     thesis_sph: Option<ThesisSph>,
@@ -430,7 +442,8 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
     }
     let end_time = config.end_time;
     let stop = config.stop_when_at_rest;
-    let mut lbox = new_lbox(config)?;
+    let mut lbox = Lbox::with_domain(config, args.full_width.then_some(false))
+        .map_err(|e| name_flag(e.to_string()))?;
     if let Some(dir) = &args.vtk {
         std::fs::create_dir_all(dir).map_err(|e| format!("--vtk {}: {e}", dir.display()))?;
     }
@@ -522,6 +535,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         particles: lbox.fluid_count(),
         half_width: lbox.is_half_width(),
         wall_time,
+        rest_time: lbox.rest_time(),
         measured: mix.as_ref().map(|m| Measured {
             t200: m.t200_measured,
             t400: m.t400_measured,
@@ -577,10 +591,10 @@ fn print_run(r: &RunReport) {
     println!(
         "{:<14} {:>13}",
         "flow",
-        if o.stopped {
-            format!("at rest by {:.2} s", o.time)
-        } else {
-            format!("moving at {:.2} s", o.time)
+        match (o.stopped, r.rest_time) {
+            (true, Some(t)) => format!("at rest at {t:.2} s"),
+            (true, None) => "at rest".to_string(),
+            (false, _) => format!("moving at {:.2} s", o.time),
         }
     );
     println!("{:<14} {:>+12.3} %", "volume error", 100.0 * o.volume_error);

@@ -132,8 +132,11 @@ impl<const D: usize> Scene<D> {
         if self.bodies.len() >= u16::MAX as usize {
             return Err(Error::OutOfRange("too many bodies".into()));
         }
-        if let super::boundary::WallCondition::NavierSlip { coefficient } = body.condition {
+        if let super::boundary::WallCondition::NavierSlip { coefficient, yield_stress } =
+            body.condition
+        {
             check::non_negative("wall friction coefficient", coefficient)?;
+            check::non_negative("wall slip yield stress", yield_stress)?;
         }
         self.bodies.push(body);
         Ok(self.bodies.len() - 1)
@@ -344,6 +347,29 @@ impl<const D: usize> Scene<D> {
         }
         check::positive("periodic length", length)?;
         self.periodicity.axes[axis] = Some((lower, length));
+        Ok(())
+    }
+
+    /// Makes the plane `x[axis] = plane` a symmetry plane with the fluid below it
+    /// ([`crate::sph::neighbours::Mirror`]). Walls that cross the plane must be built on both
+    /// sides of it, as the full domain has them: their far side is what the images see.
+    pub fn set_mirror(&mut self, axis: usize, plane: f64) -> Result<()> {
+        if axis >= D {
+            return Err(Error::InvalidArgument(format!("axis {axis} >= dimension {D}")));
+        }
+        check::finite("mirror plane", plane)?;
+        if self.periodicity.axes[axis].is_some() {
+            return Err(Error::InvalidArgument(format!(
+                "axis {axis} is periodic and cannot also have a mirror plane"
+            )));
+        }
+        if let Some(x) = self.fluid_positions.iter().find(|x| x[axis] > plane) {
+            return Err(Error::InvalidArgument(format!(
+                "fluid at {:?} lies beyond the mirror plane x[{axis}] = {plane}",
+                x.as_slice()
+            )));
+        }
+        self.periodicity.mirror = Some(crate::sph::neighbours::Mirror { axis, plane });
         Ok(())
     }
 
