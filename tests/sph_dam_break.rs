@@ -82,11 +82,16 @@ fn water_surge_front_within_five_percent_of_martin_and_moyce() {
 
 /// Huppert (1982), 2D: x_N = 1.411 (rho g A^3 t / (3 mu))^(1/5) for a viscous current of
 /// area A released against a wall, once inertia and the initial shape are forgotten.
-/// Measured (mu = 50 Pa s, 0.1 x 0.1 m column, r0 = 5 mm): x_N / similarity = 1.08-1.10 at
-/// t = 1-4 s, but the bulk volume measure drifts by ~3 % and the run ends with a clear error
-/// (a failed pressure solve) at t = 4.6 s, before the similarity regime (t >~ 5 s) is reached.
+/// Measured (mu = 50 Pa s, 0.1 x 0.1 m column): the run is stable to 20 s (it used to end at
+/// 4.6 s), but x_N / similarity = 1.22 / 1.24 / 1.26 / 1.28 at t = 4 / 6 / 10 / 20 s with
+/// r0 = 5 mm, and 1.12 / 1.14 / 1.16 / 1.19 with r0 = 2.5 mm: first-order convergence from a
+/// layer only 4-7 particles deep (the truncated viscous operator under the free surface and
+/// the near-wall no-slip ghost both weaken the drag). Also seen: 8 particles of the film left
+/// on the back wall climb it to 0.14 m (above the 0.10 m start), because the pairwise Adami
+/// mirror gives a surface particle on a vertical wall hydrostatic support from the wall
+/// particles below it.
 #[test]
-#[ignore = "viscous free-surface runs over several seconds are not yet stable (see docs)"]
+#[ignore = "the current runs 12-28 % ahead of the similarity solution (first order in r0)"]
 fn viscous_gravity_current_follows_huppert() {
     let (rho, mu, area): (f64, f64, f64) = (1000.0, 50.0, 0.01);
     let fluid = Fluid { density: rho, rheology: Rheology::Newtonian { viscosity: mu } };
