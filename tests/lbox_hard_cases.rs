@@ -19,36 +19,22 @@ use scc::lbox::validation::{aggregate_report, mix_config};
 
 const SPACING: f64 = 0.025;
 
-/// Runs `config` to its end and returns every observation (the initial one first).
+/// Runs `config` to its end and returns every observation (the initial one first). A fast
+/// surge runs up the 150 mm end wall and can splash over it or over the side walls, as it
+/// would in the lab; that concrete is lost from the box and counted (`Lbox::spilled`), and
+/// the run goes on. A particle leaving below the wall tops would still be an error.
 fn run(config: LboxConfig) -> (Lbox, Vec<LboxObservation>) {
-    let (lbox, series, error) = run_or_spill(config);
-    if let Some(e) = error {
+    let mut lbox = Lbox::new(config).expect("a valid configuration");
+    let mut series = vec![lbox.observe().clone()];
+    if let Err(e) = lbox.run(|o| series.push(o.clone())) {
         panic!("the run must finish without an error: {e}");
     }
     (lbox, series)
 }
 
-/// Runs `config` to its end, or until concrete leaves the apparatus over the top of a wall:
-/// a fast surge runs up the 150 mm end wall and can spill over it or over the side walls, as
-/// it would in the lab. The engine then stops with an error naming the particle and its
-/// position; this checks that the particle left over a wall (above the channel walls, or
-/// beyond the box), not through one, and returns the series up to that point.
-fn run_or_spill(config: LboxConfig) -> (Lbox, Vec<LboxObservation>, Option<String>) {
-    let top = config.geometry.channel_height;
-    let mut lbox = Lbox::new(config).expect("a valid configuration");
-    let mut series = vec![lbox.observe().clone()];
-    let error = lbox.run(|o| series.push(o.clone())).err().map(|e| e.to_string());
-    if let Some(message) = &error {
-        assert!(message.contains("outside the domain"), "not a spill: {message}");
-        let inside = message.split('[').nth(1).and_then(|r| r.split(']').next()).unwrap();
-        let z: f64 = inside.split(',').nth(2).unwrap().trim().parse().unwrap();
-        assert!(z > top, "a particle left through a wall, below its top: {message}");
-    }
-    (lbox, series, error)
-}
-
-/// The physical facts every run must satisfy; `peak_volume` bounds |volume_error| during it.
-fn check_run(series: &[LboxObservation], retreat: f64, peak_volume: f64) {
+/// The physical facts every run must satisfy; `peak_volume` bounds |volume_error| during it,
+/// beyond the fraction `spilled` that splashed out of the box.
+fn check_run(series: &[LboxObservation], retreat: f64, peak_volume: f64, spilled: f64) {
     let mut furthest: f64 = 0.0;
     for o in series {
         assert!(o.flow_front.is_finite() && o.kinetic_energy.is_finite(), "{o:?}");
@@ -62,10 +48,12 @@ fn check_run(series: &[LboxObservation], retreat: f64, peak_volume: f64) {
         let in_box = 0.0..=0.6 + 1e-9;
         assert!(in_box.contains(&o.h1) && in_box.contains(&o.h2), "{o:?}");
         let e = o.volume_error;
-        assert!(e.abs() < peak_volume, "volume error {e} at t = {}", o.time);
+        assert!(e.abs() < peak_volume + spilled, "volume error {e} at t = {}", o.time);
     }
     let last = series.last().unwrap();
-    assert!(last.volume_error.abs() < 0.01, "final volume error {}", last.volume_error);
+    // Concrete that splashed out is missing from the volume, and only that.
+    let e = last.volume_error + spilled;
+    assert!(e.abs() < 0.01, "final volume error {} with {spilled} spilled", last.volume_error);
     if last.t400 >= 0.0 {
         assert!(last.t200 > 0.0 && last.t200 < last.t400, "{last:?}");
     }
@@ -101,7 +89,7 @@ fn coarse(yield_stress: f64, plastic_viscosity: f64, gate_lift_time: f64) -> Lbo
 fn stiff_mix_comes_to_rest_short_of_400_mm() {
     let end_time = 6.0;
     let (lbox, series) = run(LboxConfig { end_time, ..coarse(6000.0, 9.0, 0.5) });
-    check_run(&series, SPACING, 0.02);
+    check_run(&series, SPACING, 0.02, lbox.spilled().1);
     let last = series.last().unwrap();
     assert!(last.stopped && last.t200 == -1.0 && last.t400 == -1.0, "{last:?}");
     let rest = lbox.rest_time().expect("a declared rest");
@@ -116,26 +104,29 @@ fn stiff_mix_comes_to_rest_short_of_400_mm() {
 
 /// eta = 2 Pa s released at once (gate_lift_time 0): a fast surge, run to 2 s. The surge
 /// reaches the end wall at ~3 m/s and runs up it to ~0.45 m, three times the wall height
-/// (measured at 16.7 and 25 mm): concrete spills over the side wall, which the engine
-/// reports as a particle outside the domain at t ~ 0.7 s. Until then every check holds.
+/// (measured at 16.7 and 25 mm), and some concrete splashes out over the walls: it is
+/// removed and counted, and the run goes on to its end. Measured: 28 of 384 particles
+/// (7.3 %) lost; the bound is twice that.
 #[test]
 fn thin_mix_with_an_instantaneous_gate_stays_stable() {
     let config = LboxConfig { end_time: 2.0, stop_when_at_rest: false, ..coarse(30.0, 2.0, 0.0) };
-    let (_, series, spill) = run_or_spill(config);
-    check_run(&series, SPACING, 0.02);
+    let (lbox, series) = run(config);
+    let (spilled, fraction) = lbox.spilled();
+    println!("thin mix: {spilled} particles ({:.2} %) splashed out", 100.0 * fraction);
+    check_run(&series, SPACING, 0.02, fraction);
     let last = series.last().unwrap();
-    if spill.is_none() {
-        assert!((last.time - 2.0).abs() < 1e-9, "{last:?}");
-    }
+    assert!((last.time - 2.0).abs() < 1e-9, "{last:?}");
     assert!(last.t400 > 0.0 && last.h2 > 0.0, "the thin mix reaches the end wall: {last:?}");
+    // A splash, not a drain: most of the concrete stays in the box.
+    assert!(fraction < 0.15, "{spilled} particles ({fraction}) lost");
 }
 
 /// eta = 30 Pa s under a 2 s gate: the front passes 200 mm only once the opening has grown,
 /// and the run is stable to 3 s.
 #[test]
 fn thick_mix_under_a_slow_gate_stays_stable() {
-    let (_, series) = run(LboxConfig { end_time: 3.0, ..coarse(30.0, 30.0, 2.0) });
-    check_run(&series, SPACING, 0.02);
+    let (lbox, series) = run(LboxConfig { end_time: 3.0, ..coarse(30.0, 30.0, 2.0) });
+    check_run(&series, SPACING, 0.02, lbox.spilled().1);
     let last = series.last().unwrap();
     assert!(last.t200 > 0.0, "{last:?}");
     // Nothing can flow faster than the opening allows: at 10 % of the lift (15 mm of opening,
@@ -157,15 +148,17 @@ fn three_bars_with_aggregates_report_their_counts() {
         ..Default::default()
     };
     let config = mix_config(&mix, YieldSource::Slump, &base).unwrap();
-    // At this spacing the surge can splash over the end wall (measured: one particle at
-    // z = 0.19 m, t = 0.56 s); the counts are then those of that moment.
-    let (lbox, series, _spill) = run_or_spill(config);
+    // At this spacing the surge can splash over the end wall (before removal was added: one
+    // particle at z = 0.19 m, t = 0.56 s, which ended the run).
+    let (lbox, series) = run(config);
+    let (spilled, fraction) = lbox.spilled();
+    println!("three bars: {spilled} particles ({:.2} %) splashed out", 100.0 * fraction);
     assert!(!lbox.is_half_width(), "aggregates need the full width");
     // The 75 mm thick gate plate (three layers at 25 mm) covers the bars' axes at x = 25 mm
     // until it has risen past them, so the hopper's front face sees both: the pressure
     // mirror pushes a transient -2.1 % volume error at t = 0.05 s (measured; 2 bars, whose
     // axes lie further from the hopper's centre, see +0.1 %). It is gone by 0.08 s.
-    check_run(&series, 4.0 * SPACING, 0.025);
+    check_run(&series, 4.0 * SPACING, 0.025, fraction);
     let report = aggregate_report(&lbox, "60C").unwrap();
     let last = lbox.observe();
     for (k, class) in report.iter().enumerate() {

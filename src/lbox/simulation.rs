@@ -10,7 +10,7 @@ use crate::lbox::stop::StopDetector;
 use crate::lbox::tracking::{self, Aggregate, MortarSample};
 use crate::persist::{Reader, Writer};
 use crate::sph::neighbours::CellGrid;
-use crate::sph::{Params, Simulation, Vector};
+use crate::sph::{Escape, Params, Simulation, Vector};
 use crate::{Error, Result};
 
 /// Simulated time between two measurements, s: t200/t400 are interpolated between them.
@@ -113,9 +113,30 @@ fn particle_states<const D: usize>(sim: &Simulation<D>) -> Vec<ParticleState> {
         .collect()
 }
 
-/// Solver parameters of an L-box run.
-fn params<const D: usize>() -> Params<D> {
-    Params { max_viscosity: 1e9, ..Params::default() }
+/// Solver parameters of an L-box run. Concrete that leaves the box over the top of a wall
+/// (a fast surge runs up the 150 mm end wall and can splash over it, as in the lab) is lost
+/// from the apparatus and counted ([`Lbox::spilled`]); leaving below the wall tops is still an
+/// error, since that particle went through a wall.
+fn params<const D: usize>(config: &LboxConfig) -> Params<D> {
+    let g = &config.geometry;
+    let t = scene::WALL_LAYERS as f64 * scene::effective_spacing(config.spacing);
+    let corner = |x: f64, y: f64| {
+        let mut v = Vector::<D>::zeros();
+        v[0] = x;
+        if D == 3 {
+            v[1] = y;
+        }
+        v
+    };
+    Params {
+        max_viscosity: 1e9,
+        escape: Some(Escape {
+            footprint_min: corner(-g.hopper_length - t, -t),
+            footprint_max: corner(g.channel_length + t, g.width + t),
+            wall_top: g.channel_height,
+        }),
+        ..Params::default()
+    }
 }
 
 impl Lbox {
@@ -146,13 +167,13 @@ impl Lbox {
         let (engine, mut settings) = if config.dimension == 2 {
             let scene = scene::build::<2>(&config, false)?;
             (
-                Engine::Two(Box::new(Simulation::new(scene, params())?)),
+                Engine::Two(Box::new(Simulation::new(scene, params(&config))?)),
                 MeasureSettings::new_2d(geometry, scene::effective_spacing(config.spacing)),
             )
         } else {
             let scene = scene::build::<3>(&config, half_width)?;
             (
-                Engine::Three(Box::new(Simulation::new(scene, params())?)),
+                Engine::Three(Box::new(Simulation::new(scene, params(&config))?)),
                 MeasureSettings::new_3d(geometry, scene::effective_spacing(config.spacing)),
             )
         };
@@ -285,6 +306,16 @@ impl Lbox {
             volume_error,
         };
         Ok(())
+    }
+
+    /// Fluid particles lost over the top of the walls so far (of the simulated domain), and
+    /// the fraction of the concrete they are.
+    pub fn spilled(&self) -> (usize, f64) {
+        let (count, total) = match &self.engine {
+            Engine::Two(s) => (s.escaped(), s.scene().fluid_count()),
+            Engine::Three(s) => (s.escaped(), s.scene().fluid_count()),
+        };
+        (count, count as f64 / total as f64)
     }
 
     /// When the flow was declared at rest (s), if it has been (`lbox::stop`).

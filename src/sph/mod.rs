@@ -94,6 +94,11 @@ pub struct Params<const D: usize> {
     pub reorder_interval: usize,
     /// Cap of the effective viscosity (Pa s). Default: none (infinity).
     pub max_viscosity: f64,
+    /// An open container the fluid may splash out of: a fluid particle outside its footprint
+    /// and above its wall tops is removed and counted ([`Simulation::escaped`]). A particle
+    /// that leaves the domain otherwise, or at all when `None` (the default), is an error:
+    /// it went through a wall.
+    pub escape: Option<Escape<D>>,
 }
 
 impl<const D: usize> Default for Params<D> {
@@ -120,6 +125,7 @@ impl<const D: usize> Default for Params<D> {
             max_shift: 0.1,
             reorder_interval: 20,
             max_viscosity: f64::INFINITY,
+            escape: None,
         }
     }
 }
@@ -155,10 +161,37 @@ impl<const D: usize> Params<D> {
         if self.max_viscosity.is_nan() || self.max_viscosity <= 0.0 {
             return Err(Error::InvalidArgument("maximum viscosity must be positive".into()));
         }
+        if let Some(e) = &self.escape {
+            check::finite("escape wall top", e.wall_top)?;
+            if !(e.footprint_min.iter().chain(e.footprint_max.iter()).all(|v| v.is_finite())) {
+                return Err(Error::InvalidArgument("escape footprint must be finite".into()));
+            }
+        }
         if self.pressure_max_iterations == 0 || self.viscosity_max_iterations == 0 {
             return Err(Error::InvalidArgument("solver iteration caps must be positive".into()));
         }
         Ok(())
+    }
+}
+
+/// The open container of [`Params::escape`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Escape<const D: usize> {
+    /// Lower corner of the container's outer faces (the last coordinate is ignored).
+    pub footprint_min: Vector<D>,
+    /// Upper corner of the container's outer faces (the last coordinate is ignored).
+    pub footprint_max: Vector<D>,
+    /// Height of the lowest wall top, m: a particle beyond the footprint above it has gone
+    /// over a wall, below it through one.
+    pub wall_top: f64,
+}
+
+impl<const D: usize> Escape<D> {
+    /// Whether `x` has splashed out.
+    #[inline]
+    pub fn has_escaped(&self, x: &Vector<D>) -> bool {
+        x[D - 1] > self.wall_top
+            && (0..D - 1).any(|d| x[d] < self.footprint_min[d] || x[d] > self.footprint_max[d])
     }
 }
 

@@ -200,15 +200,73 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    fn is_outside(&self, x: &Vector<D>) -> bool {
+        let (low, high) = self.domain;
+        (0..D).any(|d| {
+            !x[d].is_finite()
+                || (self.scene.periodicity.axes[d].is_none() && (x[d] < low[d] || x[d] > high[d]))
+        })
+    }
+
+    /// Removes the fluid particles that splashed out over the top of the container
+    /// (`Params::escape`); returns how many.
+    fn remove_escaped(&mut self) -> Result<usize> {
+        let Some(escape) = self.params.escape else {
+            return Ok(0);
+        };
+        let keep: Vec<bool> =
+            self.positions[..self.fluid_count].par_iter().map(|x| !escape.has_escaped(x)).collect();
+        let removed = keep.iter().filter(|&&k| !k).count();
+        if removed == 0 {
+            return Ok(0);
+        }
+        if removed == self.fluid_count {
+            return Err(Error::OutOfRange(format!(
+                "every fluid particle has left the domain by t = {:.6} s",
+                self.time
+            )));
+        }
+        let n = self.fluid_count;
+        let kept: Vec<usize> = (0..n).filter(|&i| keep[i]).collect();
+        let mut positions: Vec<Vector<D>> = kept.iter().map(|&i| self.positions[i]).collect();
+        positions.extend_from_slice(&self.positions[n..]);
+        self.positions = positions;
+        self.velocities = kept.iter().map(|&i| self.velocities[i]).collect();
+        self.pressure = kept.iter().map(|&i| self.pressure[i]).collect();
+        self.pressure_gradient = kept.iter().map(|&i| self.pressure_gradient[i]).collect();
+        self.viscosity = kept.iter().map(|&i| self.viscosity[i]).collect();
+        self.surface = kept.iter().map(|&i| self.surface[i]).collect();
+        self.ids = kept.iter().map(|&i| self.ids[i]).collect();
+        self.set_fluid_count(kept.len())?;
+        Ok(removed)
+    }
+
+    /// Moves the fluid/wall boundary of the particle arrays to `count` fluid particles (the
+    /// arrays already hold them) and rebins the fixed walls, whose global indices moved.
+    pub(crate) fn set_fluid_count(&mut self, count: usize) -> Result<()> {
+        let fixed = self.moving_first - self.fluid_count;
+        self.fluid_count = count;
+        self.moving_first = count + fixed;
+        if self.fixed_grid.is_some() {
+            self.fixed_grid = Some(CellGrid::build(
+                &self.positions,
+                count..self.moving_first,
+                self.kernel.support(),
+                &self.scene.periodicity,
+            )?);
+        }
+        Ok(())
+    }
+
+    /// Fluid particles removed because they splashed out of the container (`Params::escape`).
+    pub fn escaped(&self) -> usize {
+        self.scene.fluid_count() - self.fluid_count
+    }
+
     fn check_inside_domain(&self) -> Result<()> {
         let (low, high) = self.domain;
-        let outside = self.positions[..self.fluid_count].par_iter().position_first(|x| {
-            (0..D).any(|d| {
-                !x[d].is_finite()
-                    || (self.scene.periodicity.axes[d].is_none()
-                        && (x[d] < low[d] || x[d] > high[d]))
-            })
-        });
+        let outside =
+            self.positions[..self.fluid_count].par_iter().position_first(|x| self.is_outside(x));
         if let Some(i) = outside {
             return Err(Error::OutOfRange(format!(
                 "fluid particle {} is at {:?}, outside the domain {:?} - {:?} at t = {:.6} s: the \
@@ -536,6 +594,7 @@ impl<const D: usize> Simulation<D> {
         self.time += dt;
         self.steps += 1;
         self.move_walls();
+        self.remove_escaped()?;
         self.check_inside_domain()?;
         timings.other = clock.elapsed().as_secs_f64();
         timings.total = start.elapsed().as_secs_f64();

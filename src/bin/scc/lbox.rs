@@ -399,6 +399,9 @@ struct RunReport {
     wall_time: f64,
     /// When rest was declared (s); `None` while the flow moves.
     rest_time: Option<f64>,
+    /// Particles that splashed out over the walls, and their fraction of the concrete.
+    spilled_particles: usize,
+    spilled_fraction: f64,
     result: LboxObservation,
     measured: Option<Measured>,
     thesis_sph: Option<ThesisSph>,
@@ -536,6 +539,8 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         half_width: lbox.is_half_width(),
         wall_time,
         rest_time: lbox.rest_time(),
+        spilled_particles: lbox.spilled().0,
+        spilled_fraction: lbox.spilled().1,
         measured: mix.as_ref().map(|m| Measured {
             t200: m.t200_measured,
             t400: m.t400_measured,
@@ -598,6 +603,14 @@ fn print_run(r: &RunReport) {
         }
     );
     println!("{:<14} {:>+12.3} %", "volume error", 100.0 * o.volume_error);
+    if r.spilled_particles > 0 {
+        println!(
+            "{:<14} {:>12.3} % ({} particles splashed out over the walls)",
+            "spilled",
+            100.0 * r.spilled_fraction,
+            r.spilled_particles
+        );
+    }
     if r.settlement.is_some() {
         println!("aggregates passed the bars (>=20, 16-20, 12-16, 8-12 mm): {:?}", o.agg_passed);
         println!(
@@ -654,6 +667,8 @@ fn print_aggregate_rows(rows: &[AggregateClassReport]) {
 struct ValidationReport {
     runs: Vec<MixRun>,
     summaries: Vec<validation::ValidationSummary>,
+    /// Runs that ended with an error, as "mix (source): message".
+    failed: Vec<String>,
 }
 
 fn validate(args: ValidateArgs, json: bool) -> CliResult {
@@ -673,13 +688,24 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
     let base = args.scene.config(Some(args.spacing), None)?;
     new_lbox(base.clone())?; // refuses a bad resolution before the first long run
     let mut runs = Vec::new();
+    // A run that fails (a splash over a wall, an unstable state) is reported and the others
+    // still run: one bad mix must not throw away an hour of table.
+    let mut failed = Vec::new();
     for source in &sources {
         for mix in &mixes {
             let mut progress =
                 ProgressLine::new(args.scene.progress, format!("{} ({})", mix.name, source.name()));
-            let run = validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time))
-                .map_err(|e| format!("{} ({}): {e}", mix.name, source.name()))?;
+            let run = validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time));
             progress.finish();
+            let run = match run {
+                Ok(run) => run,
+                Err(e) => {
+                    let message = format!("{} ({}): {e}", mix.name, source.name());
+                    eprintln!("error: {message}");
+                    failed.push(message);
+                    continue;
+                }
+            };
             if !json {
                 eprintln!(
                     "{} ({}): t200 {}, t400 {}, H2/H1 {:.3}, {:.0} s",
@@ -694,7 +720,10 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
             runs.push(run);
         }
     }
-    let table = validation::markdown_table(&runs);
+    let mut table = validation::markdown_table(&runs);
+    for f in &failed {
+        table.push_str(&format!("\nFailed: {f}\n"));
+    }
     if let Some(path) = &args.markdown {
         write_file(path, &table, "--markdown")?;
     }
@@ -705,8 +734,17 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
         write_file(path, &validation_svg(&runs)?, "--svg")?;
     }
     let summaries = sources.iter().filter_map(|s| validation::summarise(&runs, *s)).collect();
+    let outcome: CliResult = if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} of {} runs failed (see above); the table has the others", failed.len(), {
+            failed.len() + runs.len()
+        })
+        .into())
+    };
     if json {
-        return print_json(&ValidationReport { runs, summaries });
+        print_json(&ValidationReport { runs, summaries, failed })?;
+        return outcome;
     }
     println!(
         "L-box validation: gate lift {:.2} s ({:?}), {}D, spacing {:.2} mm; measured = Table 5.4, \
@@ -717,7 +755,7 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
         runs.first().map_or(args.spacing, |r| r.spacing) * 1e3
     );
     print!("{table}");
-    Ok(())
+    outcome
 }
 
 #[derive(Serialize)]

@@ -25,10 +25,20 @@ fn read_vectors<const D: usize>(
     expected: usize,
     what: &str,
 ) -> Result<Vec<Vector<D>>> {
+    read_vectors_within(r, expected..=expected, what)
+}
+
+fn read_vectors_within<const D: usize>(
+    r: &mut Reader,
+    allowed: std::ops::RangeInclusive<usize>,
+    what: &str,
+) -> Result<Vec<Vector<D>>> {
     let n = r.u64()? as usize;
-    if n != expected {
+    if !allowed.contains(&n) {
         return Err(Error::InvalidArgument(format!(
-            "state holds {n} {what}, the scene {expected}"
+            "state holds {n} {what}, the scene {} to {}",
+            allowed.start(),
+            allowed.end()
         )));
     }
     (0..n)
@@ -78,7 +88,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Restores a state saved by [`Simulation::save_state`] from a simulation of the same
-    /// scene. Counts are checked against this scene; on error nothing is changed.
+    /// scene. Counts are checked against this scene (the fluid may have lost particles that
+    /// splashed out, `Params::escape`); on error nothing is changed.
     pub fn restore_state(&mut self, r: &mut Reader) -> Result<()> {
         if r.u32()? != STATE_TAG || r.u32()? != D as u32 {
             return Err(Error::InvalidArgument("not an SPH state of this dimension".into()));
@@ -86,25 +97,26 @@ impl<const D: usize> Simulation<D> {
         let time = r.f64()?;
         let steps = r.u64()?;
         let initial_volume = r.f64()?;
-        let n = self.fluid_count;
-        let positions = read_vectors::<D>(r, self.positions.len(), "particles")?;
+        let walls = self.positions.len() - self.fluid_count;
+        let positions =
+            read_vectors_within::<D>(r, walls + 1..=walls + self.scene.fluid_count(), "particles")?;
+        let n = positions.len() - walls;
         let velocities = read_vectors::<D>(r, n, "fluid velocities")?;
         let pressure = r.f64s(n)?;
-        let pressure_gradient =
-            read_vectors::<D>(r, self.pressure_gradient.len(), "pressure gradients")?;
+        let pressure_gradient = read_vectors::<D>(r, n, "pressure gradients")?;
         let viscosity = r.f64s(n)?;
         if pressure.len() != n || viscosity.len() != n {
             return Err(Error::InvalidArgument("state arrays do not match the scene".into()));
         }
         let count = r.u64()? as usize;
-        if count != self.surface.len() {
+        if count != n {
             return Err(Error::InvalidArgument(
                 "state surface flags do not match the scene".into(),
             ));
         }
         let surface = (0..count).map(|_| r.u8().map(|b| b != 0)).collect::<Result<Vec<_>>>()?;
         let count = r.u64()? as usize;
-        if count != self.ids.len() {
+        if count != n {
             return Err(Error::InvalidArgument("state ids do not match the scene".into()));
         }
         let ids = (0..count).map(|_| r.u32()).collect::<Result<Vec<_>>>()?;
@@ -135,6 +147,9 @@ impl<const D: usize> Simulation<D> {
         self.surface = surface;
         self.ids = ids;
         self.last = last;
+        if n != self.fluid_count {
+            self.set_fluid_count(n)?;
+        }
         Ok(())
     }
 
