@@ -1,10 +1,11 @@
 //! "Model only what the scene needs" (issue 5), measured side by side in one run: the 60C mix
 //! (eta 9.00 Pa s, tau_y from its slump spread) in 3D at 16.7 mm, each saving against the run
 //! it replaces:
-//! - the half-width domain with a symmetry plane against the full width;
-//! - aggregates off against on (both full width: the stones are advected by the mortar and do
-//!   not act back on it, so the flow outputs must agree exactly; the saving is the bookkeeping);
-//! - stopping once the flow is at rest against running to the fixed end time.
+//! - the half-width domain with its mirror plane against the full width (both to the end time);
+//! - aggregates off against on (both full width to the end time: the stones are advected by
+//!   the mortar and do not act back on it, so the flow outputs must agree exactly; the saving
+//!   is the bookkeeping);
+//! - stopping once the flow is at rest against running to the fixed end time (half width).
 //!
 //! `cargo bench --bench lbox` (end time 10 s); `SCC_BENCH_QUICK=1 cargo bench --bench lbox`
 //! runs the same table at 25 mm to 3 s, to check that it works. `SCC_BENCH_REPEAT=n` runs each
@@ -97,27 +98,27 @@ fn main() {
         config.gate_lift_time,
         rayon::current_num_threads()
     );
-    let half = measure("half width, stop at rest", config.clone(), Some(true));
-    let full = measure("full width", config.clone(), Some(false));
+    // Each pair differs in the one saving only: the symmetry pair and the aggregates pair both
+    // run to the end time, so that a rest declared in one run and not in the other does not
+    // pass for a saving of the domain.
+    let to_end = LboxConfig { stop_when_at_rest: false, ..config.clone() };
+    let half_to_end = measure("half width, to the end time", to_end.clone(), Some(true));
+    let full_to_end = measure("full width, to the end time", to_end.clone(), Some(false));
     let stones = measure(
-        "full width + aggregates",
-        LboxConfig { aggregates: true, ..config.clone() },
+        "full width + aggregates, to the end time",
+        LboxConfig { aggregates: true, ..to_end.clone() },
         Some(false),
     );
-    let no_stop = measure(
-        "to the end time",
-        LboxConfig { stop_when_at_rest: false, ..config.clone() },
-        Some(true),
-    );
+    let half = measure("half width, stop at rest", config.clone(), Some(true));
     println!();
     println!(
         "| saving | fast run (particles) | wall s | reference run (particles) | wall s | time \
          ratio | dt200 ms | dt400 ms | dH2/H1 |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    println!("{}", row("symmetry plane", &half, &full));
-    println!("{}", row("aggregates off", &full, &stones));
-    println!("{}", row("stop at rest", &half, &no_stop));
+    println!("{}", row("symmetry plane", &half_to_end, &full_to_end));
+    println!("{}", row("aggregates off", &full_to_end, &stones));
+    println!("{}", row("stop at rest", &half, &half_to_end));
     println!();
     match half.stopped_at {
         Some(t) => println!(

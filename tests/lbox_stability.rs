@@ -36,11 +36,18 @@ fn two_dimensional_lbox_settles_without_ejections_and_keeps_its_volume() {
     // The surge peaks near 1 m/s; by 3 s the concrete has nearly stopped.
     assert!(peak_rms > 0.3, "peak rms speed {peak_rms} m/s: the concrete did not flow");
     assert!(final_rms < 0.05 * peak_rms, "rms speed {final_rms} m/s at 3 s (peak {peak_rms})");
-    // The goal (issue 4) is 0.5 % at the end of a run; during the surge the measure itself
-    // (nominal volumes in the surface region, kernel volumes in the bulk) swings by more
-    // (measured 0.67 % peak at this coarse spacing, 0.44 % at 10 mm).
-    assert!(last.volume_error.abs() < 5e-3, "final volume error {}", last.volume_error);
-    assert!(worst_volume < 1e-2, "volume error reached {worst_volume}");
+    // The surge runs up the end wall and some of it goes over the top: measured, 13 of 384
+    // particles (3.4 %) cross the wall's outer face above its top at 0.96-1.2 s, sliding
+    // over the edge at 0.4-0.5 m/s, and are removed as spilled. (Before removal existed they
+    // stayed perched on the outer corner of the wall top, held by the wall pressure.)
+    let (spilled, fraction) = lbox.spilled();
+    assert!(fraction < 0.06, "{spilled} particles ({fraction}) spilled");
+    // The goal (issue 4) is 0.5 % at the end of a run, beyond the spill; during the surge the
+    // measure itself (nominal volumes in the surface region, kernel volumes in the bulk)
+    // swings by more (measured 0.67 % peak at this coarse spacing, 0.44 % at 10 mm).
+    let kept = last.volume_error + fraction;
+    assert!(kept.abs() < 5e-3, "final volume error {} with {fraction} spilled", last.volume_error);
+    assert!(worst_volume < 1e-2 + fraction, "volume error reached {worst_volume}");
     // The concrete went through the gate and reached the end of the channel.
     assert!(last.t400 > 0.0 && last.h2 > 0.0, "{last:?}");
 }
