@@ -3,7 +3,8 @@
 //!
 //! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
 //! adds the reference scene (0.2 s simulated, extrapolated to 1 s, see docs/BENCHMARKS.md);
-//! `-- front` adds the dam-break front at three spacings; `-- no-table` skips the table.
+//! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
+//! choose them); `-- no-table` skips the table.
 
 use scc::sph::scene::{Fluid, Scene, cases};
 use scc::sph::{Params, Simulation, StepInfo, Timings};
@@ -139,7 +140,12 @@ fn front_convergence() {
     let scale = (2.0 * 9.81 / a).sqrt();
     println!("| a / r0 | particles | Z(T=2) | Z(T=3) | wall s |");
     println!("|---|---|---|---|---|");
-    for layers in [10usize, 20, 40] {
+    // SCC_FRONT_LAYERS=10,20,40,80 adds finer columns (a/80 takes ~10 min on 2 cores).
+    let layers: Vec<usize> = std::env::var("SCC_FRONT_LAYERS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|l| l.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![10, 20, 40]);
+    for layers in layers {
         let spacing = a / layers as f64;
         let scene =
             cases::dam_break::<2>(&[a, 2.0 * a], &[8.0 * a, 3.0 * a], spacing, Fluid::water())
