@@ -75,7 +75,7 @@ pub fn effective_spacing(requested: f64) -> f64 {
 pub const GATE_BODY: usize = 1;
 
 /// A point given as (x, y, z); the 2D slice drops y.
-fn point<const D: usize>(x: f64, y: f64, z: f64) -> Vector<D> {
+pub(crate) fn point<const D: usize>(x: f64, y: f64, z: f64) -> Vector<D> {
     let mut v = Vector::<D>::zeros();
     v[0] = x;
     if D == 3 {

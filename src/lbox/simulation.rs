@@ -120,19 +120,11 @@ fn particle_states<const D: usize>(sim: &Simulation<D>) -> Vec<ParticleState> {
 fn params<const D: usize>(config: &LboxConfig) -> Params<D> {
     let g = &config.geometry;
     let t = scene::WALL_LAYERS as f64 * scene::effective_spacing(config.spacing);
-    let corner = |x: f64, y: f64| {
-        let mut v = Vector::<D>::zeros();
-        v[0] = x;
-        if D == 3 {
-            v[1] = y;
-        }
-        v
-    };
     Params {
         max_viscosity: 1e9,
         escape: Some(Escape {
-            footprint_min: corner(-g.hopper_length - t, -t),
-            footprint_max: corner(g.channel_length + t, g.width + t),
+            footprint_min: scene::point(-g.hopper_length - t, -t, 0.0),
+            footprint_max: scene::point(g.channel_length + t, g.width + t, 0.0),
             wall_top: g.channel_height,
         }),
         ..Params::default()

@@ -74,12 +74,11 @@ pub fn separate_close_pairs<const D: usize>(
             let mut touched = false;
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                let (xj, vj) = match periodicity.mirror {
-                    Some(m) if list.image[k] => {
-                        (m.reflect(&positions[j]), m.reflect_vector(&velocities[j]))
-                    }
-                    _ => (positions[j], velocities[j]),
+                let xj = match periodicity.mirror {
+                    Some(m) if list.image[k] => m.reflect(&positions[j]),
+                    _ => positions[j],
                 };
+                let vj = list.seen_velocity(k, &velocities[j]);
                 let r = periodicity.difference(&positions[i], &xj);
                 let distance = r.norm();
                 if distance >= limit {
