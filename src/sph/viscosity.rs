@@ -172,6 +172,17 @@ pub fn solve<const D: usize>(
     let scale = problem.dt / problem.density;
     let mu = problem.viscosity;
     let pair_viscosity = |i: usize, j: usize| 2.0 * mu[i] * mu[j] / (mu[i] + mu[j]);
+    // The wall weights depend on v_n only (the slip law is lagged), so they are evaluated
+    // once per solve, not in every CG iteration (the slip yield stress costs an exp each).
+    let weights: Vec<(f64, f64)> = (0..n)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            list.pairs(i).map(move |k| {
+                if k >= list.wall_start[i] { wall_weights(problem, i, k) } else { (0.0, 0.0) }
+            })
+        })
+        .collect();
+    debug_assert_eq!(weights.len(), list.index.len());
     // Wall part of the operator: diagonal weight and its right-hand side.
     let rows: Vec<(Vector<D>, Vector<D>)> = (0..n)
         .into_par_iter()
@@ -188,7 +199,7 @@ pub fn solve<const D: usize>(
             }
             let mut rhs = problem.velocity[i] + problem.gravity * problem.dt;
             for k in list.wall_pairs(i) {
-                let (no_slip, friction) = wall_weights(problem, i, k);
+                let (no_slip, friction) = weights[k];
                 let (w, body) = problem.walls.of(list.index[k] as usize);
                 let normal = problem.walls.normal[w];
                 let wall_velocity = body.velocity_next;
@@ -216,7 +227,7 @@ pub fn solve<const D: usize>(
                 sum += (vi - vj) * (scale * list.laplacian[k] * pair_viscosity(i, j));
             }
             for k in list.wall_pairs(i) {
-                let (no_slip, friction) = wall_weights(problem, i, k);
+                let (no_slip, friction) = weights[k];
                 sum += vi * (scale * no_slip);
                 if friction > 0.0 {
                     let (w, _) = problem.walls.of(list.index[k] as usize);
