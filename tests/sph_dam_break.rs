@@ -82,27 +82,34 @@ fn water_surge_front_within_five_percent_of_martin_and_moyce() {
 
 /// Huppert (1982), 2D: x_N = 1.411 (rho g A^3 t / (3 mu))^(1/5) for a viscous current of
 /// area A released against a wall, once inertia and the initial shape are forgotten.
-/// Measured (mu = 50 Pa s, 0.1 x 0.1 m column): the run is stable to 20 s (it used to end at
-/// 4.6 s), but x_N / similarity = 1.22 / 1.24 / 1.26 / 1.28 at t = 4 / 6 / 10 / 20 s with
-/// r0 = 5 mm, and 1.12 / 1.14 / 1.16 / 1.19 with r0 = 2.5 mm: first-order convergence from a
-/// layer only 4-7 particles deep (the truncated viscous operator under the free surface and
-/// the near-wall no-slip ghost both weaken the drag). Also seen: 8 particles of the film left
-/// on the back wall climb it to 0.14 m (above the 0.10 m start), because the pairwise Adami
-/// mirror gives a surface particle on a vertical wall hydrostatic support from the wall
-/// particles below it.
+/// Cross-check of the window: the 1D lubrication equation `h_t = (rho g / 3 mu)(h^3 h_x)_x`
+/// from the same 0.1 x 0.1 m box (`tools/lubrication.py`, dx = 2 mm) is 1-2 % ahead of the
+/// similarity solution from t = 2 s on (the box's virtual origin), so the similarity form is
+/// the answer to within 2 % over t = 2-8 s.
+/// Measured (mu = 50 Pa s, r0 = 5 mm): x_N / similarity = 0.978 / 0.969 / 0.967 / 0.964 at
+/// t = 2 / 4 / 6 / 8 s, 0.954 at 10 s; r0 = 2.5 mm: 0.969 / 0.976 / 0.974 / 0.969, 0.961 at
+/// 10 s, 0.952 at 15 s and 0.957 at 20 s, where the layer is 11 particles deep. With the
+/// thesis's non-incremental projection the current ran 22-28 % ahead (12-19 % at 2.5 mm):
+/// its wall layer slipped (see the film test in `sph_poiseuille.rs`).
 #[test]
-#[ignore = "the current runs 12-28 % ahead of the similarity solution (first order in r0)"]
 fn viscous_gravity_current_follows_huppert() {
     let (rho, mu, area): (f64, f64, f64) = (1000.0, 50.0, 0.01);
     let fluid = Fluid { density: rho, rheology: Rheology::Newtonian { viscosity: mu } };
     let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], 0.005, fluid).unwrap();
     let mut simulation = Simulation::new(scene, Params::default()).unwrap();
-    for t in [4.0, 6.0, 8.0, 10.0] {
-        simulation.advance_to(t, |_| {}).unwrap();
+    let mut drift: f64 = 0.0;
+    for t in [2.0, 4.0, 6.0, 8.0] {
+        simulation.advance_to(t, |info| drift = drift.max(info.volume_error.abs())).unwrap();
         let front = simulation.front_position(0).unwrap();
         let similarity = 1.411 * (rho * 9.81 * area.powi(3) * t / (3.0 * mu)).powf(0.2);
+        println!(
+            "t = {t}: x_N = {front:.4} m, similarity {similarity:.4} m ({:.3})",
+            front / similarity
+        );
         assert!((front / similarity - 1.0).abs() < 0.05, "t = {t}: {front} vs {similarity}");
     }
+    println!("worst volume drift {drift:.2e}");
+    assert!(drift < 1e-2, "volume drift {drift}");
 }
 
 /// A Bingham column that slumps and stops: the stopped profile against the lubrication

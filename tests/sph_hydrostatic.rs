@@ -1,14 +1,25 @@
-//! A tank of water at rest (thesis §7.3 boundary conditions): after 1 s the pressure must be
-//! hydrostatic, the fluid at rest and its volume unchanged.
+//! A tank at rest (thesis §7.3 boundary conditions): after 1 s the pressure must be
+//! hydrostatic, the fluid at rest and its volume unchanged, for water and for a fluid so
+//! viscous that the implicit viscosity dominates every step.
 
 use scc::sph::scene::{Fluid, cases};
-use scc::sph::{Params, Simulation};
+use scc::sph::{Params, Rheology, Simulation};
 
-/// Runs a tank `width` x `depth` for 1 s and returns (worst relative pressure error below
-/// the surface layer, max speed / sqrt(g H), |volume error|).
+/// Runs a tank `width` x `depth` of water for 1 s and returns (worst relative pressure error
+/// below the surface layer, max speed / sqrt(g H), |volume error|).
 fn tank<const D: usize>(width: f64, depth: f64, spacing: f64) -> (f64, f64, f64) {
-    let scene = cases::hydrostatic_tank::<D>(width, depth, spacing, Fluid::water()).unwrap();
-    let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+    tank_of::<D>(width, depth, spacing, Fluid::water(), Params::default())
+}
+
+fn tank_of<const D: usize>(
+    width: f64,
+    depth: f64,
+    spacing: f64,
+    fluid: Fluid,
+    params: Params<D>,
+) -> (f64, f64, f64) {
+    let scene = cases::hydrostatic_tank::<D>(width, depth, spacing, fluid).unwrap();
+    let mut simulation = Simulation::new(scene, params).unwrap();
     let mut worst_volume: f64 = 0.0;
     simulation
         .advance_to(1.0, |info| worst_volume = worst_volume.max(info.volume_error.abs()))
@@ -45,6 +56,26 @@ fn water_tank_3d_stays_hydrostatic_for_one_second() {
     assert!(pressure < 0.02, "pressure error {pressure}");
     assert!(speed < 0.01, "spurious speed {speed} sqrt(gH)");
     assert!(volume < 1e-3, "volume drift {volume}");
+}
+
+/// 50 Pa s at r0 = 5 mm: `mu dt / (rho r0^2)` is about 14, so the implicit viscosity pins the
+/// wall layer in every step. The thesis's non-incremental projection (the pressure gradient
+/// added after the viscous solve) then lifts the fluid off the floor; measured with
+/// `incremental_pressure: false`: volume drift 2.7 %, pressure error above 20 %.
+#[test]
+fn viscous_tank_stays_hydrostatic_with_the_incremental_projection() {
+    let fluid = Fluid { density: 1000.0, rheology: Rheology::Newtonian { viscosity: 50.0 } };
+    let (pressure, speed, volume) = tank_of::<2>(0.1, 0.1, 0.005, fluid, Params::default());
+    println!(
+        "50 Pa s: pressure error {pressure:.2e}, speed {speed:.2e} sqrt(gH), volume {volume:.2e}"
+    );
+    assert!(pressure < 0.02, "pressure error {pressure}");
+    assert!(speed < 0.01, "spurious speed {speed} sqrt(gH)");
+    assert!(volume < 1e-3, "volume drift {volume}");
+    let thesis = Params { incremental_pressure: false, ..Params::default() };
+    let (pressure, _, volume) = tank_of::<2>(0.1, 0.1, 0.005, fluid, thesis);
+    println!("50 Pa s, non-incremental: pressure error {pressure:.2e}, volume {volume:.2e}");
+    assert!(volume > 1e-2 || pressure > 0.1, "the non-incremental scheme no longer fails");
 }
 
 #[test]

@@ -164,3 +164,56 @@ fn newtonian_channel_in_3d_matches_the_parabola() {
     println!("3D Newtonian Poiseuille L2 error {error:.2e}");
     assert!(error < 0.02, "L2 error {error}");
 }
+
+/// Film flow down an incline (Nusselt): a periodic layer of depth `H` on a no-slip floor, its
+/// top a free surface, gravity tilted by `theta`. Steady solution
+/// `u(y) = g sin(theta) (H y - y^2 / 2) / nu`, flux `g sin(theta) H^3 / (3 nu)`. This is the
+/// free-surface shear flow of a viscous current or a slumping paste, where the pressure
+/// (hydrostatic across the layer) and the implicit viscosity meet at the wall. Returns the L2
+/// error of the profile and the flux ratio after 0.2 s (25 viscous times).
+fn film(layers: usize, params: Params<2>) -> (f64, f64) {
+    let (depth, viscosity) = (0.02, 50.0);
+    let sin = params.gravity[0] / params.gravity.norm();
+    let spacing = depth / layers as f64;
+    let fluid = Fluid { density: RHO, rheology: Rheology::Newtonian { viscosity } };
+    let mut scene = Scene::<2>::new(spacing, fluid).unwrap();
+    let length = 10.0 * spacing;
+    scene.set_periodic(0, 0.0, length).unwrap();
+    let floor = scene.add_body(Body::fixed("floor")).unwrap();
+    scene.fluid_box(Vector::<2>::zeros(), Vector::<2>::new(length, depth)).unwrap();
+    let top = Vector::<2>::new(length, 2.0 * depth);
+    scene.container(floor, Vector::<2>::zeros(), top, cases::WALL_LAYERS, true).unwrap();
+    let g = params.gravity.norm();
+    let mut simulation = Simulation::new(scene, params).unwrap();
+    simulation.advance_to(0.2, |_| {}).unwrap();
+    let nu = viscosity / RHO;
+    let exact = |y: f64| g * sin / nu * (depth * y - 0.5 * y * y);
+    let (mut error, mut norm, mut flux, mut exact_flux) = (0.0, 0.0, 0.0, 0.0);
+    for (x, v) in simulation.positions().iter().zip(simulation.velocities()) {
+        let u = exact(x[1].min(depth));
+        error += (v[0] - u).powi(2);
+        norm += u * u;
+        flux += v[0];
+        exact_flux += u;
+    }
+    ((error / norm).sqrt(), flux / exact_flux)
+}
+
+#[test]
+fn free_surface_film_on_an_incline_matches_the_nusselt_profile() {
+    let (sin, cos) = (0.25f64, (1.0f64 - 0.0625).sqrt());
+    let gravity = Vector::<2>::new(9.81 * sin, -9.81 * cos);
+    let params = Params::<2> { gravity, ..Default::default() };
+    // Measured: 8 layers L2 9.5e-3, flux +1.0 %; 16 layers 5.1e-3, +0.5 % (first order).
+    let (coarse, coarse_flux) = film(8, params);
+    let (fine, fine_flux) = film(16, params);
+    println!(
+        "film: 8 layers L2 {coarse:.2e} flux {coarse_flux:.4}; 16 layers {fine:.2e} {fine_flux:.4}"
+    );
+    assert!(coarse < 0.02 && (coarse_flux - 1.0).abs() < 0.02, "8 layers: {coarse}, {coarse_flux}");
+    assert!(fine < 0.7 * coarse, "no convergence: {coarse} -> {fine}");
+    // The thesis's non-incremental projection lets the wall layer slip: measured flux x2.2.
+    let (_, thesis_flux) = film(8, Params { incremental_pressure: false, ..params });
+    println!("film, non-incremental projection: flux {thesis_flux:.3}");
+    assert!(thesis_flux > 1.5, "the non-incremental scheme no longer slips: {thesis_flux}");
+}

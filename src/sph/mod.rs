@@ -94,6 +94,10 @@ pub struct Params<const D: usize> {
     pub reorder_interval: usize,
     /// Cap of the effective viscosity (Pa s). Default: none (infinity).
     pub max_viscosity: f64,
+    /// Incremental projection: the viscous predictor includes the lagged pressure gradient
+    /// `-grad p_n / rho`, which the projection then takes back out. Default true; false is
+    /// the thesis's non-incremental scheme (§3.8), kept for comparison.
+    pub incremental_pressure: bool,
     /// An open container the fluid may splash out of: a fluid particle outside its footprint
     /// and above its wall tops is removed and counted ([`Simulation::escaped`]). A particle
     /// that leaves the domain otherwise, or at all when `None` (the default), is an error:
@@ -125,6 +129,7 @@ impl<const D: usize> Default for Params<D> {
             max_shift: 0.1,
             reorder_interval: 20,
             max_viscosity: f64::INFINITY,
+            incremental_pressure: true,
             escape: None,
         }
     }

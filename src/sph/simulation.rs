@@ -476,53 +476,97 @@ impl<const D: usize> Simulation<D> {
             &shear,
             self.params.max_viscosity,
         );
-        let mut velocity_star: Vec<Vector<D>> =
-            self.velocities.par_iter().map(|v| v + self.params.gravity * dt).collect();
-        let viscous_report = viscosity::solve(
-            &viscosity::ViscousProblem {
+        // Incremental projection: the predictor already feels the pressure of step n, so the
+        // implicit viscosity resists the pressure-driven motion in the same step. Without it
+        // the pressure gradient is added after the viscous solve, undamped, and where
+        // `mu dt / (rho r0^2)` is not small (a viscous current, a Bingham plug) the wall
+        // layer slips and the fluid above a floor is lifted off it (docs/SPH.md, Projection).
+        // The first step has no pressure of its own yet: it is projected once without the
+        // lagged gradient, and again with the pressure that gives.
+        let incremental = self.params.incremental_pressure;
+        let bootstrap = incremental && self.steps == 0 && self.pressure.iter().all(|&p| p == 0.0);
+        let mut lagged_pressure = self.pressure.clone();
+        let mut passes = if bootstrap { 2 } else { 1 };
+        timings.viscosity = clock.elapsed().as_secs_f64();
+        let (velocity_star, pressure, viscous_report, pressure_report) = loop {
+            let clock = Instant::now();
+            let lagged_pressure_gradient = if incremental {
+                pressure::gradient(
+                    &list,
+                    &geometry.correction,
+                    &lagged_pressure,
+                    &walls,
+                    density,
+                    self.volume,
+                )
+            } else {
+                vec![Vector::<D>::zeros(); self.fluid_count]
+            };
+            let acceleration: Vec<Vector<D>> = lagged_pressure_gradient
+                .par_iter()
+                .map(|g| self.params.gravity - g / density)
+                .collect();
+            let mut velocity_star: Vec<Vector<D>> =
+                self.velocities.par_iter().zip(&acceleration).map(|(v, a)| v + a * dt).collect();
+            let viscous_report = viscosity::solve(
+                &viscosity::ViscousProblem {
+                    list: &list,
+                    viscosity: &mu,
+                    velocity: &self.velocities,
+                    walls,
+                    acceleration: &acceleration,
+                    density,
+                    volume: self.volume,
+                    spacing: self.scene.spacing,
+                    dt,
+                },
+                &mut velocity_star,
+                self.params.viscosity_tolerance,
+                self.params.viscosity_max_iterations,
+            );
+            self.check_solver("viscous", &viscous_report)?;
+            // The projection below solves for the whole pressure of step n+1, so the lagged
+            // gradient is taken back out of v* (v_{n+1} = v* - dt/rho grad(p_{n+1} - p_n)).
+            velocity_star
+                .par_iter_mut()
+                .zip(&lagged_pressure_gradient)
+                .for_each(|(v, g)| *v += g * (dt / density));
+            timings.viscosity += clock.elapsed().as_secs_f64();
+
+            // Pressure.
+            let clock = Instant::now();
+            let mut pressure = lagged_pressure.clone();
+            let problem = pressure::PressureProblem {
                 list: &list,
-                viscosity: &mu,
-                velocity: &self.velocities,
+                correction: &geometry.correction,
+                number_density: &geometry.number_density,
+                reference_number_density: self.reference_number_density,
+                surface: &surface,
+                surface_region: &region,
+                velocity: &velocity_star,
                 walls,
-                gravity: self.params.gravity,
                 density,
                 volume: self.volume,
-                spacing: self.scene.spacing,
                 dt,
-            },
-            &mut velocity_star,
-            self.params.viscosity_tolerance,
-            self.params.viscosity_max_iterations,
-        );
-        self.check_solver("viscous", &viscous_report)?;
-        timings.viscosity = clock.elapsed().as_secs_f64();
-
-        // Pressure.
-        let clock = Instant::now();
-        let mut pressure = self.pressure.clone();
-        let problem = pressure::PressureProblem {
-            list: &list,
-            correction: &geometry.correction,
-            number_density: &geometry.number_density,
-            reference_number_density: self.reference_number_density,
-            surface: &surface,
-            surface_region: &region,
-            velocity: &velocity_star,
-            walls,
-            density,
-            volume: self.volume,
-            dt,
-            density_invariance: self.params.density_invariance,
-            relaxation_time: dt,
-            previous_gradient: &self.pressure_gradient,
+                density_invariance: self.params.density_invariance,
+                relaxation_time: dt,
+                previous_gradient: &self.pressure_gradient,
+            };
+            let pressure_report = pressure::solve(
+                &problem,
+                &mut pressure,
+                self.params.pressure_tolerance,
+                self.params.pressure_max_iterations,
+            );
+            self.check_solver("pressure", &pressure_report)?;
+            timings.pressure += clock.elapsed().as_secs_f64();
+            passes -= 1;
+            if passes == 0 {
+                break (velocity_star, pressure, viscous_report, pressure_report);
+            }
+            lagged_pressure = pressure;
         };
-        let pressure_report = pressure::solve(
-            &problem,
-            &mut pressure,
-            self.params.pressure_tolerance,
-            self.params.pressure_max_iterations,
-        );
-        self.check_solver("pressure", &pressure_report)?;
+        let clock = Instant::now();
         let gradient = pressure::gradient(
             &list,
             &geometry.correction,
@@ -531,7 +575,7 @@ impl<const D: usize> Simulation<D> {
             density,
             self.volume,
         );
-        timings.pressure = clock.elapsed().as_secs_f64();
+        timings.pressure += clock.elapsed().as_secs_f64();
 
         // Corrector, shifting, move.
         let clock = Instant::now();

@@ -116,8 +116,9 @@ pub struct ViscousProblem<'a, const D: usize> {
     pub velocity: &'a [Vector<D>],
     /// Walls, with velocities at n+1.
     pub walls: Walls<'a, D>,
-    /// Body force per unit mass (m/s^2).
-    pub gravity: Vector<D>,
+    /// Explicit acceleration of each fluid particle (m/s^2): gravity, less the lagged
+    /// pressure gradient `grad p_n / rho` of the incremental projection.
+    pub acceleration: &'a [Vector<D>],
     /// Density (kg/m^3).
     pub density: f64,
     /// Particle volume V0.
@@ -159,7 +160,7 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
     }
 }
 
-/// Solves `(I - dt/rho L_mu) v* = v_n + dt g` for v*, returned in `result` (which holds the
+/// Solves `(I - dt/rho L_mu) v* = v_n + dt a` for v* (`a` = `acceleration`), returned in `result` (which holds the
 /// warm start on entry).
 pub fn solve<const D: usize>(
     problem: &ViscousProblem<'_, D>,
@@ -197,7 +198,7 @@ pub fn solve<const D: usize>(
                     _ => diagonal += Vector::<D>::repeat(weight),
                 }
             }
-            let mut rhs = problem.velocity[i] + problem.gravity * problem.dt;
+            let mut rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;
             for k in list.wall_pairs(i) {
                 let (no_slip, friction) = weights[k];
                 let (w, body) = problem.walls.of(list.index[k] as usize);
