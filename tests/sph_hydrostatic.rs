@@ -99,3 +99,33 @@ fn runs_are_bit_identical_for_one_and_two_threads() {
     );
     assert!(p1.iter().zip(&p2).all(|(a, b)| a.to_bits() == b.to_bits()));
 }
+
+/// A Bingham layer (tau_y 17 Pa, eta 1 Pa s) 30 mm deep at rest for 2 s: nothing may move.
+/// With the density-invariance correction in the velocity (the default) the layer keeps a
+/// residual motion of about 1e-4 m/s, because the correction bypasses the plug viscosity;
+/// as a displacement (`DensityCorrection::Displacement`) the layer is still to 1e-7 m/s and
+/// keeps its volume to 1e-5 (measured rms 2.1e-4 / 5.3e-8 m/s, volume 1.7e-3 / 3.2e-6).
+#[test]
+fn a_bingham_layer_at_rest_stays_still_with_the_density_correction_as_a_displacement() {
+    use scc::sph::DensityCorrection;
+    let run = |mode: DensityCorrection| {
+        let fluid = Fluid { density: 1000.0, rheology: Rheology::bingham(1.0, 17.0, 1000.0) };
+        let scene = cases::hydrostatic_tank::<2>(0.3, 0.03, 0.005, fluid).unwrap();
+        let params = Params { density_correction: mode, ..Params::default() };
+        let mut simulation = Simulation::new(scene, params).unwrap();
+        simulation.advance_to(2.0, |_| {}).unwrap();
+        let n = simulation.fluid_count() as f64;
+        let rms =
+            (simulation.velocities().iter().map(|v| v.norm_squared()).sum::<f64>() / n).sqrt();
+        (rms, simulation.volume_error().unwrap().abs())
+    };
+    let (rms, volume) = run(DensityCorrection::Displacement);
+    let (velocity_rms, velocity_volume) = run(DensityCorrection::Velocity);
+    println!("Bingham layer at rest: displacement rms {rms:.2e} m/s, volume {volume:.2e}");
+    println!(
+        "                       velocity     rms {velocity_rms:.2e} m/s, volume {velocity_volume:.2e}"
+    );
+    assert!(rms < 1e-6 && volume < 1e-4, "rms {rms} m/s, volume {volume}");
+    // Both within the tank criterion (1 % of sqrt(g H) = 5.4e-3 m/s), the default visibly less still.
+    assert!(velocity_rms < 5.4e-3 && velocity_rms > 10.0 * rms, "velocity mode rms {velocity_rms}");
+}

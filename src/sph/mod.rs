@@ -77,6 +77,13 @@ pub struct Params<const D: usize> {
     pub accept_residual: f64,
     /// Weight gamma of the density-invariance term of the pressure source. Default 0.05.
     pub density_invariance: f64,
+    /// Where the density-invariance correction acts. Default [`DensityCorrection::Velocity`].
+    pub density_correction: DensityCorrection,
+    /// Relative residual of the density-correction CG ([`DensityCorrection::Displacement`]).
+    /// Default 1e-2: the correction is a small displacement, and 1e-6 changed the fronts
+    /// by < 0.1 % at four times the iterations (measured on 2D/3D water and Bingham dam
+    /// breaks).
+    pub density_correction_tolerance: f64,
     /// Divergence-of-position threshold of the free surface. Default 1.5 (2D), 2.4 (3D).
     pub free_surface_threshold: f64,
     /// Bonet-Lok correction is skipped where `det M` is below this. Default 0.3 (2D), 0.1
@@ -122,6 +129,8 @@ impl<const D: usize> Default for Params<D> {
             viscosity_max_iterations: 2000,
             accept_residual: 1e-3,
             density_invariance: 0.05,
+            density_correction: DensityCorrection::Velocity,
+            density_correction_tolerance: 1e-2,
             free_surface_threshold: free_surface::default_threshold(D),
             correction_min_determinant: if D == 2 { 0.3 } else { 0.1 },
             surface_correction_min_determinant: if D == 2 { 0.3 } else { 0.1 },
@@ -153,6 +162,12 @@ impl<const D: usize> Params<D> {
         check::in_range("viscosity tolerance", self.viscosity_tolerance, 1e-14, 0.1)?;
         check::in_range("accepted residual", self.accept_residual, 0.0, 1.0)?;
         check::in_range("density invariance weight", self.density_invariance, 0.0, 1.0)?;
+        check::in_range(
+            "density-correction tolerance",
+            self.density_correction_tolerance,
+            1e-14,
+            0.5,
+        )?;
         check::in_range("free-surface threshold", self.free_surface_threshold, 0.0, D as f64)?;
         check::in_range("correction determinant", self.correction_min_determinant, 0.0, 1.0)?;
         check::in_range(
@@ -177,6 +192,23 @@ impl<const D: usize> Params<D> {
         }
         Ok(())
     }
+}
+
+/// How the density-invariance term (the feedback of accumulated compression, `pressure`)
+/// acts on the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DensityCorrection {
+    /// In the pressure source of the projection (Asai et al. 2012): its correction becomes
+    /// part of the velocity. The viscous solve never sees it, so in a Bingham plug, where
+    /// any velocity is resisted by `eta + m tau_y`, it drives a creep of 1-3 mm/s that keeps a
+    /// stopped slump moving (measured: docs/SPH.md, Projection).
+    Velocity,
+    /// A second Poisson solve for the density-invariance potential alone, whose gradient
+    /// displaces the particles (`-(dt^2/rho) grad q`, the same displacement per step)
+    /// without entering their velocity, like shifting. One more CG solve per step, cold
+    /// started (not part of the saved state): measured 0.5-0.6 times the pressure solve's
+    /// iterations at `density_correction_tolerance` 1e-2.
+    Displacement,
 }
 
 /// The open container of [`Params::escape`].
@@ -230,6 +262,8 @@ pub struct StepInfo {
     pub viscosity: SolveReport,
     /// Pressure solve.
     pub pressure: SolveReport,
+    /// Density-correction solve ([`DensityCorrection::Displacement`]; default report otherwise).
+    pub density_correction: SolveReport,
     /// Particles flagged free surface.
     pub surface_particles: usize,
     /// Fluid particles stopped by the wall-penetration safeguard in this step.

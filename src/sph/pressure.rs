@@ -71,6 +71,22 @@ pub struct PressureProblem<'a, const D: usize> {
     pub relaxation_time: f64,
     /// Gradient `G_i` of the deferred Laplacian correction (the hydrostatic `rho g`).
     pub previous_gradient: &'a [Vector<D>],
+    /// What is solved for.
+    pub mode: PressureMode,
+}
+
+/// The two Poisson problems of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureMode {
+    /// The pressure of the projection: source `rho/dt div v*` (plus the density-invariance
+    /// term when `density_invariance > 0`), walls through the hydrostatic Adami mirror, free
+    /// surface p = 0, negative pressures clamped.
+    Projection,
+    /// The density-invariance potential `q` alone: source
+    /// `-gamma rho (theta0 - theta)/(theta0 dt t_r)`, homogeneous Neumann walls, `q = 0` on the
+    /// free surface, not clamped (an expanded bulk region is pulled together). Its gradient
+    /// displaces the particles (`displacement`) without entering their velocity.
+    DensityCorrection,
 }
 
 /// Divergence of v* at every fluid particle (1/s).
@@ -116,7 +132,10 @@ pub fn solve<const D: usize>(
 ) -> SolveReport {
     let list = problem.list;
     let n = list.len();
-    let divergence = velocity_divergence(problem);
+    let divergence = match problem.mode {
+        PressureMode::Projection => velocity_divergence(problem),
+        PressureMode::DensityCorrection => Vec::new(),
+    };
     let rho = problem.density;
     let dt = problem.dt;
     let diagonal: Vec<f64> = (0..n)
@@ -138,8 +157,12 @@ pub fn solve<const D: usize>(
             if problem.surface_region[i] {
                 compression = compression.max(0.0);
             }
-            let source = rho / dt * divergence[i]
-                - problem.density_invariance * rho * compression / (dt * problem.relaxation_time);
+            let invariance =
+                problem.density_invariance * rho * compression / (dt * problem.relaxation_time);
+            if problem.mode == PressureMode::DensityCorrection {
+                return invariance;
+            }
+            let source = rho / dt * divergence[i] - invariance;
             let mut wall_term = 0.0;
             let mut first_moment = Vector::<D>::zeros();
             for k in list.pairs(i) {
@@ -198,7 +221,7 @@ pub fn solve<const D: usize>(
     if dirichlet == 0 && active_count > 0 {
         let mean = sum_over(n, |i| pressure[i]) / active_count as f64;
         pressure.par_iter_mut().for_each(|p| *p -= mean);
-    } else {
+    } else if problem.mode == PressureMode::Projection {
         // Negative pressures in a free-surface flow are tensile states the particles cannot
         // sustain (they eject single particles); clamping them is the usual ISPH remedy.
         pressure.par_iter_mut().for_each(|p| *p = p.max(0.0));
@@ -216,6 +239,41 @@ pub fn gradient<const D: usize>(
     density: f64,
     volume: f64,
 ) -> Vec<Vector<D>> {
+    wall_gradient(list, correction, pressure, Some(walls), density, volume)
+}
+
+/// Displacement `-(dt^2 / rho) grad q` of each fluid particle by the density-invariance
+/// potential `q` ([`PressureMode::DensityCorrection`]; walls mirror `q` without the
+/// hydrostatic term), each capped at `max_length`.
+pub fn displacement<const D: usize>(
+    list: &NeighbourList<D>,
+    correction: &[Matrix<D>],
+    potential: &[f64],
+    density: f64,
+    volume: f64,
+    dt: f64,
+    max_length: f64,
+) -> Vec<Vector<D>> {
+    let mut d = wall_gradient(list, correction, potential, None, density, volume);
+    d.par_iter_mut().for_each(|g| {
+        *g *= -dt * dt / density;
+        let length = g.norm();
+        if length > max_length {
+            *g *= max_length / length;
+        }
+    });
+    d
+}
+
+/// The corrected gradient; `walls` `None` mirrors the fluid value onto the walls unchanged.
+fn wall_gradient<const D: usize>(
+    list: &NeighbourList<D>,
+    correction: &[Matrix<D>],
+    pressure: &[f64],
+    walls: Option<&Walls<'_, D>>,
+    density: f64,
+    volume: f64,
+) -> Vec<Vector<D>> {
     (0..list.len())
         .into_par_iter()
         .map(|i| {
@@ -225,15 +283,17 @@ pub fn gradient<const D: usize>(
                 let j = list.index[k] as usize;
                 sum += list.offset[k] * ((pressure[j] - pi) * list.gradient[k]);
             }
-            for k in list.wall_pairs(i) {
-                let (_, body) = walls.of(list.index[k] as usize);
-                let difference = mirror_pressure(
-                    0.0,
-                    density,
-                    &body.gravity_minus_acceleration,
-                    &-list.offset[k],
-                );
-                sum += list.offset[k] * (difference * list.gradient[k]);
+            if let Some(walls) = walls {
+                for k in list.wall_pairs(i) {
+                    let (_, body) = walls.of(list.index[k] as usize);
+                    let difference = mirror_pressure(
+                        0.0,
+                        density,
+                        &body.gravity_minus_acceleration,
+                        &-list.offset[k],
+                    );
+                    sum += list.offset[k] * (difference * list.gradient[k]);
+                }
             }
             correction[i] * sum * volume
         })

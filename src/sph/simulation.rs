@@ -20,7 +20,9 @@ use super::kernel::Wendland;
 use super::linear_solver::{SolveReport, sum_over};
 use super::neighbours::{CellGrid, NeighbourList};
 use super::scene::Scene;
-use super::{Params, StepInfo, Timings, Vector, pressure, shifting, timestep, viscosity};
+use super::{
+    DensityCorrection, Params, StepInfo, Timings, Vector, pressure, shifting, timestep, viscosity,
+};
 use crate::error::check;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -484,6 +486,8 @@ impl<const D: usize> Simulation<D> {
         // The first step has no pressure of its own yet: it is projected once without the
         // lagged gradient, and again with the pressure that gives.
         let incremental = self.params.incremental_pressure;
+        let split_density = self.params.density_correction == DensityCorrection::Displacement
+            && self.params.density_invariance > 0.0;
         let bootstrap = incremental && self.steps == 0 && self.pressure.iter().all(|&p| p == 0.0);
         let mut lagged_pressure = self.pressure.clone();
         let mut passes = if bootstrap { 2 } else { 1 };
@@ -548,9 +552,14 @@ impl<const D: usize> Simulation<D> {
                 density,
                 volume: self.volume,
                 dt,
-                density_invariance: self.params.density_invariance,
+                density_invariance: if split_density {
+                    0.0
+                } else {
+                    self.params.density_invariance
+                },
                 relaxation_time: dt,
                 previous_gradient: &self.pressure_gradient,
+                mode: pressure::PressureMode::Projection,
             };
             let pressure_report = pressure::solve(
                 &problem,
@@ -575,6 +584,48 @@ impl<const D: usize> Simulation<D> {
             density,
             self.volume,
         );
+        let (density_displacement, density_report) = if split_density {
+            // Cold start: the potential is not part of the saved state, and a warm start
+            // from it would make a restored run differ from the original in the last bits.
+            let mut potential = vec![0.0; self.fluid_count];
+            let problem = pressure::PressureProblem {
+                list: &list,
+                correction: &geometry.correction,
+                number_density: &geometry.number_density,
+                reference_number_density: self.reference_number_density,
+                surface: &surface,
+                surface_region: &region,
+                velocity: &velocity_star,
+                walls,
+                density,
+                volume: self.volume,
+                dt,
+                density_invariance: self.params.density_invariance,
+                relaxation_time: dt,
+                previous_gradient: &self.pressure_gradient,
+                mode: pressure::PressureMode::DensityCorrection,
+            };
+            let report = pressure::solve(
+                &problem,
+                &mut potential,
+                self.params.density_correction_tolerance,
+                self.params.pressure_max_iterations,
+            );
+            self.check_solver("density-correction", &report)?;
+            let displacement = pressure::displacement(
+                &list,
+                &geometry.correction,
+                &potential,
+                density,
+                self.volume,
+                dt,
+                self.params.max_shift * self.scene.spacing,
+            );
+            (Some(displacement), Some(report))
+        } else {
+            (None, None)
+        };
+        timings.pressure += clock.elapsed().as_secs_f64();
         timings.pressure += clock.elapsed().as_secs_f64();
 
         // Corrector, shifting, move.
@@ -595,8 +646,12 @@ impl<const D: usize> Simulation<D> {
             .par_iter()
             .zip(&velocities)
             .zip(&shifts)
-            .map(|((x, v), s)| {
+            .enumerate()
+            .map(|(i, ((x, v), s))| {
                 let mut x = x + v * dt + s;
+                if let Some(d) = &density_displacement {
+                    x += d[i];
+                }
                 self.scene.periodicity.wrap(&mut x);
                 x
             })
@@ -649,6 +704,7 @@ impl<const D: usize> Simulation<D> {
             max_speed: max_fluid_speed,
             viscosity: viscous_report,
             pressure: pressure_report,
+            density_correction: density_report.unwrap_or_default(),
             surface_particles: self.surface.iter().filter(|&&s| s).count(),
             wall_contacts: contacts,
             volume_error: volume_now / self.initial_volume - 1.0,
