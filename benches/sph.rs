@@ -82,7 +82,7 @@ fn row(label: &str, one: &Measured, two: &Measured) {
     );
 }
 
-fn reference_scene(simulated: f64) {
+fn reference_scene(simulated: f64, label: &str, params: Params<3>) {
     // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
     // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
     let spacing = 0.025;
@@ -96,14 +96,16 @@ fn reference_scene(simulated: f64) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         let setup = Instant::now();
-        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+        let mut simulation = Simulation::new(scene, params).unwrap();
         let setup = setup.elapsed().as_secs_f64();
         let mut shares = Timings::default();
         let clock = Instant::now();
         let mut steps = 0u64;
+        let mut iterations = 0usize;
         simulation
             .advance_to(simulated, |info| {
                 steps += 1;
+                iterations += info.pressure.iterations;
                 shares.neighbours += info.timings.neighbours;
                 shares.pressure += info.timings.pressure;
                 shares.viscosity += info.timings.viscosity;
@@ -116,9 +118,10 @@ fn reference_scene(simulated: f64) {
         // Later in the run the surge reaches sqrt(2 g H) = 4.4 m/s: dt = 0.25 r0 / 4.4.
         let late_dt = 0.25 * spacing / (2.0 * 9.81f64 * edge).sqrt();
         let mean_dt = simulated / steps as f64;
-        println!("reference scene: {n} fluid + {} wall particles, setup {setup:.1} s", simulation.wall_count());
+        println!("reference scene, {label}: {n} fluid + {} wall particles, setup {setup:.1} s", simulation.wall_count());
         println!(
-            "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {mean_dt:.2e} s"
+            "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {mean_dt:.2e} s, {:.0} pressure CG iterations per step",
+            iterations as f64 / steps as f64
         );
         println!(
             "  shares: neighbours {:.0} %, pressure {:.0} %, viscosity {:.0} %",
@@ -188,6 +191,9 @@ fn main() {
         front_convergence();
     }
     if args.iter().any(|a| a == "reference") {
-        reference_scene(0.2);
+        // Side by side in one run: the default (incremental) projection and the thesis's.
+        reference_scene(0.2, "incremental projection", Params::default());
+        let thesis = Params { incremental_pressure: false, ..Params::default() };
+        reference_scene(0.2, "non-incremental projection", thesis);
     }
 }
