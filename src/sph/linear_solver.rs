@@ -116,17 +116,33 @@ pub fn conjugate_gradient<T: Unknown>(
             break;
         }
         let alpha = rz / curvature;
-        x.par_iter_mut().zip(&direction).for_each(|(xi, &d)| *xi = xi.add_scaled(alpha, d));
-        residual.par_iter_mut().zip(&product).for_each(|(r, &q)| *r = r.add_scaled(-alpha, q));
-        z.par_iter_mut()
-            .zip(&residual)
-            .zip(inverse_diagonal)
-            .for_each(|((zi, &r), &m)| *zi = r.component_mul(m));
-        let rz_next = dot(&residual, &z);
+        // One pass for the updates of x, r and z and both reductions (r.z, r.r): the vector
+        // operations are memory-bound, and separate passes read the arrays five times.
+        // Chunked like `sum_over`, so the sums do not depend on the thread count.
+        let partial: Vec<(f64, f64)> = x
+            .par_chunks_mut(CHUNK)
+            .zip(residual.par_chunks_mut(CHUNK))
+            .zip(z.par_chunks_mut(CHUNK))
+            .zip(direction.par_chunks(CHUNK))
+            .zip(product.par_chunks(CHUNK))
+            .zip(inverse_diagonal.par_chunks(CHUNK))
+            .map(|(((((x, r), z), d), q), m)| {
+                let (mut rz, mut rr) = (0.0, 0.0);
+                for k in 0..x.len() {
+                    x[k] = x[k].add_scaled(alpha, d[k]);
+                    r[k] = r[k].add_scaled(-alpha, q[k]);
+                    z[k] = r[k].component_mul(m[k]);
+                    rz += r[k].dot(&z[k]);
+                    rr += r[k].dot(&r[k]);
+                }
+                (rz, rr)
+            })
+            .collect();
+        let rz_next: f64 = partial.iter().map(|p| p.0).sum();
         let beta = rz_next / rz;
         rz = rz_next;
         direction.par_iter_mut().zip(&z).for_each(|(d, &zi)| *d = zi.add_scaled(beta, *d));
-        norm_r = dot(&residual, &residual).sqrt();
+        norm_r = partial.iter().map(|p| p.1).sum::<f64>().sqrt();
         iterations += 1;
         if !norm_r.is_finite() {
             break;

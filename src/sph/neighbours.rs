@@ -217,11 +217,64 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Calls `visit(j)` for every particle of this grid in the `3^D` cells around `x`.
+    ///
+    /// Cells are numbered x fastest, so the three cells of a row along x hold consecutive
+    /// particles: a row is one slice, `3^(D-1)` slices in all instead of `3^D` (the same
+    /// particles in the same order). A periodic x axis wraps the row, and is visited cell
+    /// by cell.
     #[inline]
     pub fn for_each_candidate(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
         if self.sorted.is_empty() {
             return;
         }
+        if self.periodic[0] {
+            return self.for_each_candidate_by_cell(x, visit);
+        }
+        let centre = self.cell_of(x);
+        let low = (centre[0] - 1).max(0);
+        let high = (centre[0] + 1).min(self.dims[0] as isize - 1);
+        if low > high {
+            return;
+        }
+        let mut offset = [-1isize; D];
+        loop {
+            let mut cell = [0isize; D];
+            cell[0] = low;
+            let mut inside = true;
+            for d in 1..D {
+                let k = centre[d] + offset[d];
+                if self.periodic[d] {
+                    cell[d] = k.rem_euclid(self.dims[d] as isize);
+                } else if k < 0 || k >= self.dims[d] as isize {
+                    inside = false;
+                } else {
+                    cell[d] = k;
+                }
+            }
+            if inside {
+                let first = self.linear(&cell);
+                let last = first + (high - low) as usize;
+                for &j in &self.sorted[self.start[first] as usize..self.start[last + 1] as usize] {
+                    visit(j as usize);
+                }
+            }
+            let mut d = 1;
+            loop {
+                if d == D {
+                    return;
+                }
+                offset[d] += 1;
+                if offset[d] <= 1 {
+                    break;
+                }
+                offset[d] = -1;
+                d += 1;
+            }
+        }
+    }
+
+    /// [`CellGrid::for_each_candidate`] one cell at a time.
+    fn for_each_candidate_by_cell(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
         let centre = self.cell_of(x);
         let mut offset = [-1isize; D];
         loop {
@@ -293,11 +346,33 @@ pub struct NeighbourList<const D: usize> {
     pub image: Vec<bool>,
     /// The mirror of the images, if any.
     pub mirror: Option<Mirror>,
+    /// Per-task buffers of the search, kept with their capacity between rebuilds.
+    scratch: Vec<Chunk<D>>,
+}
+
+/// The pairs one parallel task found, before they are concatenated in particle order.
+#[derive(Debug, Clone, Default)]
+struct Chunk<const D: usize> {
+    count: Vec<(usize, usize)>,
+    index: Vec<u32>,
+    offset: Vec<Vector<D>>,
+    image: Vec<bool>,
 }
 
 /// Particles handled per parallel task when building lists; fixed so results do not
 /// depend on the thread count.
 const CHUNK: usize = 512;
+
+/// Splits `data` into consecutive mutable pieces of the given lengths.
+fn split_lengths<'a, T>(mut data: &'a mut [T], lengths: &[usize]) -> Vec<&'a mut [T]> {
+    let mut pieces = Vec::with_capacity(lengths.len());
+    for &n in lengths {
+        let (head, tail) = data.split_at_mut(n);
+        pieces.push(head);
+        data = tail;
+    }
+    pieces
+}
 
 impl<const D: usize> NeighbourList<D> {
     /// Lists the neighbours of particles `0..fluid_count` among all particles binned in `grids`.
@@ -310,111 +385,117 @@ impl<const D: usize> NeighbourList<D> {
         particle_volume: f64,
         periodicity: &Periodicity<D>,
     ) -> Self {
+        let mut list = Self::default();
+        list.rebuild(positions, fluid_count, grids, kernel, particle_volume, periodicity);
+        list
+    }
+
+    /// [`NeighbourList::build`] into this list's storage. A list is ~50 bytes per pair
+    /// (200 MB for the 59k-particle reference scene); allocating it afresh every step costs
+    /// page faults that measured 20 % of the step, so the buffers are kept.
+    pub fn rebuild(
+        &mut self,
+        positions: &[Vector<D>],
+        fluid_count: usize,
+        grids: &[&CellGrid<D>],
+        kernel: &Wendland<D>,
+        particle_volume: f64,
+        periodicity: &Periodicity<D>,
+    ) {
         let support2 = kernel.support() * kernel.support();
         let eps = 0.01 * kernel.h * kernel.h;
         let calibration =
             1.0 / kernel.lattice_laplacian_moment(particle_volume.powf(1.0 / D as f64));
-        struct Chunk<const D: usize> {
-            count: Vec<(usize, usize)>,
-            index: Vec<u32>,
-            offset: Vec<Vector<D>>,
-            image: Vec<bool>,
-        }
         let support = kernel.support();
         // Images closer than this to their particle are the particle sitting on the plane.
         let coincident2 = 1e-12 * support2;
-        let chunks: Vec<Chunk<D>> = (0..fluid_count.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let range = c * CHUNK..((c + 1) * CHUNK).min(fluid_count);
-                let mut chunk = Chunk {
-                    count: Vec::with_capacity(range.len()),
-                    index: Vec::new(),
-                    offset: Vec::new(),
-                    image: Vec::new(),
-                };
-                for i in range {
-                    let xi = positions[i];
-                    let before = chunk.index.len();
-                    let mut fluid_pairs = 0;
-                    for (g, grid) in grids.iter().enumerate() {
-                        grid.for_each_candidate(&xi, |j| {
-                            if j == i {
-                                return;
-                            }
-                            let r = periodicity.difference(&xi, &positions[j]);
-                            if r.norm_squared() < support2 {
-                                chunk.index.push(j as u32);
-                                chunk.offset.push(r);
-                                chunk.image.push(false);
-                            }
-                        });
-                        if g == 0 {
-                            if let Some(m) = periodicity.mirror
-                                && m.plane - xi[m.axis] < support
-                            {
-                                // The images of the fluid near the plane: the originals
-                                // around the reflection of x_i (self-image included).
-                                grid.for_each_candidate(&m.reflect(&xi), |j| {
-                                    let r = periodicity.difference(&xi, &m.reflect(&positions[j]));
-                                    let r2 = r.norm_squared();
-                                    if r2 < support2 && r2 > coincident2 {
-                                        chunk.index.push(j as u32);
-                                        chunk.offset.push(r);
-                                        chunk.image.push(true);
-                                    }
-                                });
-                            }
-                            fluid_pairs = chunk.index.len() - before;
+        self.scratch.resize_with(fluid_count.div_ceil(CHUNK), Chunk::default);
+        self.scratch.par_iter_mut().enumerate().for_each(|(c, chunk)| {
+            let range = c * CHUNK..((c + 1) * CHUNK).min(fluid_count);
+            chunk.count.clear();
+            chunk.index.clear();
+            chunk.offset.clear();
+            chunk.image.clear();
+            for i in range {
+                let xi = positions[i];
+                let before = chunk.index.len();
+                let mut fluid_pairs = 0;
+                for (g, grid) in grids.iter().enumerate() {
+                    grid.for_each_candidate(&xi, |j| {
+                        if j == i {
+                            return;
                         }
+                        let r = periodicity.difference(&xi, &positions[j]);
+                        if r.norm_squared() < support2 {
+                            chunk.index.push(j as u32);
+                            chunk.offset.push(r);
+                            chunk.image.push(false);
+                        }
+                    });
+                    if g == 0 {
+                        if let Some(m) = periodicity.mirror
+                            && m.plane - xi[m.axis] < support
+                        {
+                            // The images of the fluid near the plane: the originals
+                            // around the reflection of x_i (self-image included).
+                            grid.for_each_candidate(&m.reflect(&xi), |j| {
+                                let r = periodicity.difference(&xi, &m.reflect(&positions[j]));
+                                let r2 = r.norm_squared();
+                                if r2 < support2 && r2 > coincident2 {
+                                    chunk.index.push(j as u32);
+                                    chunk.offset.push(r);
+                                    chunk.image.push(true);
+                                }
+                            });
+                        }
+                        fluid_pairs = chunk.index.len() - before;
                     }
-                    chunk.count.push((fluid_pairs, chunk.index.len() - before));
                 }
-                chunk
-            })
-            .collect();
-        let pairs: usize = chunks.iter().map(|c| c.index.len()).sum();
-        let mut list = NeighbourList {
-            start: Vec::with_capacity(fluid_count + 1),
-            wall_start: Vec::with_capacity(fluid_count),
-            index: Vec::with_capacity(pairs),
-            offset: Vec::with_capacity(pairs),
-            kernel: Vec::new(),
-            gradient: Vec::new(),
-            laplacian: Vec::new(),
-            image: Vec::with_capacity(pairs),
-            mirror: periodicity.mirror,
-        };
+                chunk.count.push((fluid_pairs, chunk.index.len() - before));
+            }
+        });
+        self.mirror = periodicity.mirror;
+        self.start.clear();
+        self.wall_start.clear();
         let mut at = 0;
-        for chunk in chunks {
-            for (fluid_pairs, all_pairs) in chunk.count {
-                list.start.push(at);
-                list.wall_start.push(at + fluid_pairs);
+        for chunk in &self.scratch {
+            for &(fluid_pairs, all_pairs) in &chunk.count {
+                self.start.push(at);
+                self.wall_start.push(at + fluid_pairs);
                 at += all_pairs;
             }
-            list.index.extend_from_slice(&chunk.index);
-            list.offset.extend_from_slice(&chunk.offset);
-            list.image.extend_from_slice(&chunk.image);
         }
-        list.start.push(at);
-        let geometry: Vec<(f64, f64, f64)> = list
-            .offset
-            .par_iter()
-            .map(|r| {
+        self.start.push(at);
+        let pairs = at;
+        let lengths: Vec<usize> = self.scratch.iter().map(|c| c.index.len()).collect();
+        self.index.resize(pairs, 0);
+        self.offset.resize(pairs, Vector::<D>::zeros());
+        self.image.resize(pairs, false);
+        split_lengths(&mut self.index, &lengths)
+            .into_par_iter()
+            .zip(split_lengths(&mut self.offset, &lengths))
+            .zip(split_lengths(&mut self.image, &lengths))
+            .zip(&self.scratch)
+            .for_each(|(((index, offset), image), chunk)| {
+                index.copy_from_slice(&chunk.index);
+                offset.copy_from_slice(&chunk.offset);
+                image.copy_from_slice(&chunk.image);
+            });
+        self.kernel.resize(pairs, 0.0);
+        self.gradient.resize(pairs, 0.0);
+        self.laplacian.resize(pairs, 0.0);
+        self.kernel
+            .par_iter_mut()
+            .zip(self.gradient.par_iter_mut())
+            .zip(self.laplacian.par_iter_mut())
+            .zip(self.offset.par_iter())
+            .for_each(|(((w, f), a), r)| {
                 let r2 = r.norm_squared();
                 let distance = r2.sqrt();
-                let f = kernel.gradient_factor(distance);
-                (
-                    kernel.value(distance),
-                    f,
-                    -2.0 * particle_volume * f * r2 / (r2 + eps) * calibration,
-                )
-            })
-            .collect();
-        list.kernel = geometry.iter().map(|g| g.0).collect();
-        list.gradient = geometry.iter().map(|g| g.1).collect();
-        list.laplacian = geometry.iter().map(|g| g.2).collect();
-        list
+                *f = kernel.gradient_factor(distance);
+                *w = kernel.value(distance);
+                *a = -2.0 * particle_volume * *f * r2 / (r2 + eps) * calibration;
+            });
     }
 
     /// Number of fluid particles listed.

@@ -206,10 +206,15 @@ pub fn solve<const D: usize>(
         out.par_iter_mut().enumerate().for_each(|(i, o)| {
             *o = if active[i] {
                 let pi = p[i];
+                // Slices of the row, so that only the gather from `p` is bounds-checked.
+                let pairs = list.fluid_pairs(i);
+                let weights = &list.laplacian[pairs.clone()];
+                let neighbours = &list.index[pairs];
                 shift * diagonal[i] * pi
-                    + list
-                        .fluid_pairs(i)
-                        .map(|k| list.laplacian[k] * (pi - p[list.index[k] as usize]))
+                    + weights
+                        .iter()
+                        .zip(neighbours)
+                        .map(|(a, &j)| a * (pi - p[j as usize]))
                         .sum::<f64>()
             } else {
                 0.0

@@ -67,6 +67,19 @@ pub struct Simulation<const D: usize> {
     initial_volume: f64,
     domain: (Vector<D>, Vector<D>),
     last: StepInfo,
+    /// The last step's neighbour list, kept for its storage only.
+    spare: Spare<D>,
+}
+
+/// Storage reused from step to step; never state (a clone starts empty, so a copy of a
+/// simulation does not copy hundreds of MB of buffers).
+#[derive(Default)]
+struct Spare<const D: usize>(NeighbourList<D>);
+
+impl<const D: usize> Clone for Spare<D> {
+    fn clone(&self) -> Self {
+        Spare(NeighbourList::default())
+    }
 }
 
 impl<const D: usize> Simulation<D> {
@@ -159,6 +172,7 @@ impl<const D: usize> Simulation<D> {
             initial_volume: 0.0,
             domain,
             last: StepInfo::default(),
+            spare: Spare::default(),
             scene,
             params,
         };
@@ -284,6 +298,12 @@ impl<const D: usize> Simulation<D> {
     }
 
     fn build_neighbours(&self) -> Result<(NeighbourList<D>, CellGrid<D>)> {
+        let mut list = NeighbourList::default();
+        let grid = self.build_neighbours_into(&mut list)?;
+        Ok((list, grid))
+    }
+
+    fn build_neighbours_into(&self, list: &mut NeighbourList<D>) -> Result<CellGrid<D>> {
         let support = self.kernel.support();
         let periodicity = &self.scene.periodicity;
         let fluid = CellGrid::build(&self.positions, 0..self.fluid_count, support, periodicity)?;
@@ -304,7 +324,7 @@ impl<const D: usize> Simulation<D> {
         if let Some(g) = &moving {
             grids.push(g);
         }
-        let list = NeighbourList::build(
+        list.rebuild(
             &self.positions,
             self.fluid_count,
             &grids,
@@ -312,7 +332,7 @@ impl<const D: usize> Simulation<D> {
             self.volume,
             periodicity,
         );
-        Ok((list, fluid))
+        Ok(fluid)
     }
 
     fn geometry(&self, list: &NeighbourList<D>) -> LocalGeometry<D> {
@@ -395,7 +415,8 @@ impl<const D: usize> Simulation<D> {
             )?;
             self.reorder_fluid(&grid);
         }
-        let (list, _) = self.build_neighbours()?;
+        let mut list = std::mem::take(&mut self.spare.0);
+        self.build_neighbours_into(&mut list)?;
         let mut geometry = self.geometry(&list);
         let (surface, region) = free_surface::classify_with_density(
             &list,
@@ -464,20 +485,25 @@ impl<const D: usize> Simulation<D> {
 
         // Predictor: implicit viscosity.
         let clock = Instant::now();
-        let shear = viscosity::shear_rates(
-            &list,
-            &geometry.correction,
-            &self.velocities,
-            &walls,
-            self.volume,
-            self.scene.spacing,
-            &self.viscosity,
-        );
-        let mu = viscosity::effective_viscosities(
-            &self.scene.fluid.rheology,
-            &shear,
-            self.params.max_viscosity,
-        );
+        let mu = match self.scene.fluid.rheology.constant_viscosity() {
+            Some(mu) => vec![mu.min(self.params.max_viscosity); self.fluid_count],
+            None => {
+                let shear = viscosity::shear_rates(
+                    &list,
+                    &geometry.correction,
+                    &self.velocities,
+                    &walls,
+                    self.volume,
+                    self.scene.spacing,
+                    &self.viscosity,
+                );
+                viscosity::effective_viscosities(
+                    &self.scene.fluid.rheology,
+                    &shear,
+                    self.params.max_viscosity,
+                )
+            }
+        };
         // Incremental projection: the predictor already feels the pressure of step n, so the
         // implicit viscosity resists the pressure-driven motion in the same step. Without it
         // the pressure gradient is added after the viscous solve, undamped, and where
@@ -626,7 +652,6 @@ impl<const D: usize> Simulation<D> {
             (None, None)
         };
         timings.pressure += clock.elapsed().as_secs_f64();
-        timings.pressure += clock.elapsed().as_secs_f64();
 
         // Corrector, shifting, move.
         let clock = Instant::now();
@@ -685,6 +710,7 @@ impl<const D: usize> Simulation<D> {
             )));
         }
         // Commit.
+        self.spare.0 = list;
         self.positions[..self.fluid_count].copy_from_slice(&positions);
         self.velocities = velocities;
         self.pressure = pressure;

@@ -175,15 +175,19 @@ pub fn solve<const D: usize>(
     let pair_viscosity = |i: usize, j: usize| 2.0 * mu[i] * mu[j] / (mu[i] + mu[j]);
     // The wall weights depend on v_n only (the slip law is lagged), so they are evaluated
     // once per solve, not in every CG iteration (the slip yield stress costs an exp each).
+    // Only wall pairs have weights: `first_wall[i]` is where particle i's begin.
+    let mut first_wall = Vec::with_capacity(n);
+    let mut wall_pairs = 0;
+    for i in 0..n {
+        first_wall.push(wall_pairs);
+        wall_pairs += list.wall_pairs(i).len();
+    }
     let weights: Vec<(f64, f64)> = (0..n)
         .into_par_iter()
-        .flat_map_iter(|i| {
-            list.pairs(i).map(move |k| {
-                if k >= list.wall_start[i] { wall_weights(problem, i, k) } else { (0.0, 0.0) }
-            })
-        })
+        .flat_map_iter(|i| list.wall_pairs(i).map(move |k| wall_weights(problem, i, k)))
         .collect();
-    debug_assert_eq!(weights.len(), list.index.len());
+    debug_assert_eq!(weights.len(), wall_pairs);
+    let weight = |i: usize, k: usize| weights[first_wall[i] + k - list.wall_start[i]];
     // Wall part of the operator: diagonal weight and its right-hand side.
     let rows: Vec<(Vector<D>, Vector<D>)> = (0..n)
         .into_par_iter()
@@ -200,7 +204,7 @@ pub fn solve<const D: usize>(
             }
             let mut rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;
             for k in list.wall_pairs(i) {
-                let (no_slip, friction) = weights[k];
+                let (no_slip, friction) = weight(i, k);
                 let (w, body) = problem.walls.of(list.index[k] as usize);
                 let normal = problem.walls.normal[w];
                 let wall_velocity = body.velocity_next;
@@ -228,7 +232,7 @@ pub fn solve<const D: usize>(
                 sum += (vi - vj) * (scale * list.laplacian[k] * pair_viscosity(i, j));
             }
             for k in list.wall_pairs(i) {
-                let (no_slip, friction) = weights[k];
+                let (no_slip, friction) = weight(i, k);
                 sum += vi * (scale * no_slip);
                 if friction > 0.0 {
                     let (w, _) = problem.walls.of(list.index[k] as usize);
