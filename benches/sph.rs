@@ -2,7 +2,8 @@
 //! reference scene (a 1 m water cube released in a 4 x 1.5 x 3 m box at 25 mm spacing).
 //!
 //! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
-//! adds the reference scene (0.2 s simulated, extrapolated to 1 s, see docs/BENCHMARKS.md);
+//! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
+//! its time step and pressure tolerance against the front error;
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -82,7 +83,15 @@ fn row(label: &str, one: &Measured, two: &Measured) {
     );
 }
 
-fn reference_scene(simulated: f64, label: &str, params: Params<3>) {
+/// What one run of the reference scene gave.
+struct ReferenceRun {
+    wall: f64,
+    steps: u64,
+    front: f64,
+    volume_error: f64,
+}
+
+fn reference_scene(simulated: f64, label: &str, params: Params<3>, verbose: bool) -> ReferenceRun {
     // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
     // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
     let spacing = 0.025;
@@ -92,7 +101,9 @@ fn reference_scene(simulated: f64, label: &str, params: Params<3>) {
     // 39 layers per side: a cube of 39 r0 = 0.975 m edge, 5 cm from the end wall x = 0.
     let edge = 39.0 * spacing;
     scene.fluid_box(v(0.05, 0.0, 0.0), v(0.05 + edge, edge, edge)).unwrap();
-    scene.container(walls, v(0.0, 0.0, 0.0), v(4.0, 1.5, 3.0), 3, true).unwrap();
+    // Closed, like SPlisHSPlasH's DamBreakModel box: a corner jet at the back and side walls
+    // throws spray at 11 m/s from t = 0.28 s, which would leave an open box's domain.
+    scene.container(walls, v(0.0, 0.0, 0.0), v(4.0, 1.5, 3.0), 3, false).unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         let setup = Instant::now();
@@ -102,6 +113,7 @@ fn reference_scene(simulated: f64, label: &str, params: Params<3>) {
         let clock = Instant::now();
         let mut steps = 0u64;
         let mut iterations = 0usize;
+        let mut progress = 0.0;
         simulation
             .advance_to(simulated, |info| {
                 steps += 1;
@@ -110,32 +122,75 @@ fn reference_scene(simulated: f64, label: &str, params: Params<3>) {
                 shares.pressure += info.timings.pressure;
                 shares.viscosity += info.timings.viscosity;
                 shares.total += info.timings.total;
+                if verbose && info.time >= progress + 0.1 {
+                    progress = info.time;
+                    eprintln!("  t = {:.2} s, step {steps}, dt {:.2e} s", info.time, info.dt);
+                }
             })
             .unwrap();
         let wall = clock.elapsed().as_secs_f64();
         let n = simulation.fluid_count();
         let rate = n as f64 * steps as f64 / wall;
-        // Later in the run the surge reaches sqrt(2 g H) = 4.4 m/s: dt = 0.25 r0 / 4.4.
-        let late_dt = 0.25 * spacing / (2.0 * 9.81f64 * edge).sqrt();
-        let mean_dt = simulated / steps as f64;
-        println!("reference scene, {label}: {n} fluid + {} wall particles, setup {setup:.1} s", simulation.wall_count());
+        let front = simulation.front_position(0).unwrap();
+        let volume_error = simulation.volume_error().unwrap();
+        if verbose {
+            println!(
+                "reference scene, {label}: {n} fluid + {} wall particles, setup {setup:.1} s",
+                simulation.wall_count()
+            );
+            println!(
+                "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {:.2e} s, {:.0} pressure CG iterations per step",
+                simulated / steps as f64,
+                iterations as f64 / steps as f64
+            );
+            println!(
+                "  shares: neighbours {:.0} %, pressure {:.0} %, viscosity {:.0} %",
+                100.0 * shares.neighbours / shares.total,
+                100.0 * shares.pressure / shares.total,
+                100.0 * shares.viscosity / shares.total
+            );
+            println!("  wall per simulated second: {:.1} s", wall / simulated);
+            println!(
+                "  front x = {front:.4} m at t = {simulated} s, volume error {volume_error:.2e}"
+            );
+        }
+        ReferenceRun { wall, steps, front, volume_error }
+    })
+}
+
+/// Time step (CFL number) and pressure tolerance against the front they give, measured from
+/// a run with both refined (CFL 0.1, tolerance 1e-8), over the first `simulated` seconds.
+fn reference_sweep(simulated: f64) {
+    let run = |cfl: f64, tolerance: f64| {
+        let params = Params { cfl, pressure_tolerance: tolerance, ..Params::default() };
+        reference_scene(simulated, "sweep", params, false)
+    };
+    let fine = run(0.1, 1e-8);
+    // The front's travel, the scale of its error (the cube face started at x = 1.025 m).
+    let travel = fine.front - 1.025;
+    println!(
+        "reference scene to {simulated} s; fine run (CFL 0.1, tolerance 1e-8): front {:.4} m, {} steps, wall {:.1} s",
+        fine.front, fine.steps, fine.wall
+    );
+    println!(
+        "| CFL | pressure tolerance | steps | wall s | ratio to default | front m | front error / travel | volume error |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let configurations = [(0.25, 1e-6), (0.25, 1e-4), (0.4, 1e-6), (0.4, 1e-4), (0.4, 1e-3)];
+    let mut default_wall = None;
+    for (cfl, tolerance) in configurations {
+        let r = run(cfl, tolerance);
+        let base = *default_wall.get_or_insert(r.wall);
         println!(
-            "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {mean_dt:.2e} s, {:.0} pressure CG iterations per step",
-            iterations as f64 / steps as f64
+            "| {cfl} | {tolerance:.0e} | {} | {:.1} | {:.2} | {:.4} | {:+.2} % | {:.1e} |",
+            r.steps,
+            r.wall,
+            r.wall / base,
+            r.front,
+            100.0 * (r.front - fine.front) / travel,
+            r.volume_error
         );
-        println!(
-            "  shares: neighbours {:.0} %, pressure {:.0} %, viscosity {:.0} %",
-            100.0 * shares.neighbours / shares.total,
-            100.0 * shares.pressure / shares.total,
-            100.0 * shares.viscosity / shares.total
-        );
-        println!(
-            "  wall per simulated second: {:.1} s at the measured mean dt, {:.1} s at the late-surge dt {late_dt:.2e} s",
-            wall / simulated,
-            wall / steps as f64 / late_dt
-        );
-        println!("  front x = {:.3} m at t = {simulated} s, volume error {:.2e}", simulation.front_position(0).unwrap(), simulation.volume_error().unwrap());
-    });
+    }
 }
 
 fn front_convergence() {
@@ -191,9 +246,15 @@ fn main() {
         front_convergence();
     }
     if args.iter().any(|a| a == "reference") {
-        // Side by side in one run: the default (incremental) projection and the thesis's.
-        reference_scene(0.2, "incremental projection", Params::default());
-        let thesis = Params { incremental_pressure: false, ..Params::default() };
-        reference_scene(0.2, "non-incremental projection", thesis);
+        // SCC_REFERENCE_TIME=0.2 for a quick look; the comparison is per simulated second.
+        let simulated =
+            std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
+        reference_scene(simulated, "default parameters", Params::default(), true);
+        // Side by side: the pressure tolerance the sweep shows to give the same front.
+        let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
+        reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
+    }
+    if args.iter().any(|a| a == "reference-sweep") {
+        reference_sweep(0.3);
     }
 }
