@@ -593,6 +593,63 @@ mod tests {
         }
     }
 
+    fn scattered_3d(n: usize, seed: u64) -> Vec<Vector<3>> {
+        let mut state = seed;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n).map(|_| Vector::<3>::new(2.0 * next(), 1.5 * next(), next())).collect()
+    }
+
+    #[test]
+    fn rows_of_cells_visit_the_same_candidates_in_the_same_order_as_single_cells() {
+        // The row-slice search must not change a single bit of any result: same particles,
+        // same order, also for queries at the grid's edges and outside it (a fluid particle
+        // looking into a wall grid) and with a periodic axis other than x.
+        let positions = scattered_3d(800, 7);
+        let outside = [
+            Vector::<3>::new(-0.35, 0.5, 0.5),
+            Vector::<3>::new(2.3, 0.5, 0.5),
+            Vector::<3>::new(-0.2, -0.2, -0.2),
+            Vector::<3>::new(5.0, 5.0, 5.0),
+            Vector::<3>::new(1.0, 1.6, 1.2),
+        ];
+        let y_periodic = Periodicity { axes: [None, Some((0.0, 1.5)), None], mirror: None };
+        for periodicity in [Periodicity::default(), y_periodic] {
+            let grid = CellGrid::build(&positions, 0..800, 0.3, &periodicity).unwrap();
+            for x in positions.iter().chain(&outside) {
+                let (mut rows, mut cells) = (Vec::new(), Vec::new());
+                grid.for_each_candidate(x, |j| rows.push(j));
+                grid.for_each_candidate_by_cell(x, |j| cells.push(j));
+                assert_eq!(rows, cells, "query {x:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_list_rebuilt_into_used_storage_equals_a_fresh_one() {
+        let kernel = Wendland::<3>::new(0.12);
+        let p = Periodicity::default();
+        let mut list = NeighbourList::default();
+        // A larger cloud first, so the reused buffers are longer than the second list needs.
+        for (n, seed) in [(1500, 3), (700, 11)] {
+            let positions = scattered_3d(n, seed);
+            let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
+            list.rebuild(&positions, n, &[&grid], &kernel, 1e-3, &p);
+            let fresh = NeighbourList::build(&positions, n, &[&grid], &kernel, 1e-3, &p);
+            assert_eq!(list.start, fresh.start);
+            assert_eq!(list.wall_start, fresh.wall_start);
+            assert_eq!(list.index, fresh.index);
+            assert_eq!(list.offset, fresh.offset);
+            assert_eq!(list.image, fresh.image);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&list.kernel), bits(&fresh.kernel));
+            assert_eq!(bits(&list.gradient), bits(&fresh.gradient));
+            assert_eq!(bits(&list.laplacian), bits(&fresh.laplacian));
+        }
+    }
+
     #[test]
     fn wall_pairs_come_after_fluid_pairs() {
         let positions = scattered(300);
