@@ -3,7 +3,8 @@
 //!
 //! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
 //! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
-//! its time step and pressure tolerance against the front error;
+//! its time step and pressure tolerance against the front error, `-- huppert` the viscous
+//! current at four spacings;
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -222,6 +223,43 @@ fn front_convergence() {
     }
 }
 
+/// The viscous dam break of `tests/sph_dam_break.rs` (Huppert 1982; mu = 50 Pa s, a 0.1 x
+/// 0.1 m box) at several spacings (`SCC_HUPPERT_SPACINGS`, mm, default 10,5,2.5,1.25): the
+/// front against the similarity solution at t = 2, 4, 6, 8 s.
+fn huppert_convergence() {
+    let (rho, mu, area): (f64, f64, f64) = (1000.0, 50.0, 0.01);
+    let spacings: Vec<f64> = std::env::var("SCC_HUPPERT_SPACINGS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|l| l.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![10.0, 5.0, 2.5, 1.25]);
+    println!(
+        "| r0 (mm) | particles | x_N(2 s) | x_N(4 s) | x_N(6 s) | x_N(8 s) | x_N / similarity at 2 / 4 / 6 / 8 s | wall s |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for mm in spacings {
+        let fluid =
+            Fluid { density: rho, rheology: scc::sph::Rheology::Newtonian { viscosity: mu } };
+        let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], mm * 1e-3, fluid).unwrap();
+        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+        let clock = Instant::now();
+        let (mut fronts, mut ratios) = (Vec::new(), Vec::new());
+        for t in [2.0, 4.0, 6.0, 8.0] {
+            simulation.advance_to(t, |_| {}).unwrap();
+            let front = simulation.front_position(0).unwrap();
+            let similarity = 1.411 * (rho * 9.81 * area.powi(3) * t / (3.0 * mu)).powf(0.2);
+            fronts.push(format!("{front:.4}"));
+            ratios.push(format!("{:.3}", front / similarity));
+        }
+        println!(
+            "| {mm} | {} | {} | {} | {:.1} |",
+            simulation.fluid_count(),
+            fronts.join(" | "),
+            ratios.join(" / "),
+            clock.elapsed().as_secs_f64()
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let table = !args.iter().any(|a| a == "no-table");
@@ -253,6 +291,9 @@ fn main() {
         // Side by side: the pressure tolerance the sweep shows to give the same front.
         let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
         reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
+    }
+    if args.iter().any(|a| a == "huppert") {
+        huppert_convergence();
     }
     if args.iter().any(|a| a == "reference-sweep") {
         reference_sweep(0.3);
