@@ -113,12 +113,27 @@ def test_the_passing_ratio_is_positive_and_bounded(results):
         o = r["outputs"]
         assert 0.0 < o["H2_H1"] <= 0.6 / 0.15, (r["mix"], o["H2_H1"])
         assert math.isclose(o["H2_H1"], o["H2"] / o["H1"], rel_tol=1e-12)
-        assert abs(o["volume_error"]) < 0.02, (r["mix"], o["volume_error"])
+        # The fluid volume in the box: no gain beyond the 2 % health bound, and a loss only
+        # as large as the splash over the end wall. In 2D the fastest mix, 30C, overtops the
+        # 150 mm end wall since the incremental projection (4.6-6.2 % of its particles at
+        # 25 / 16.7 / 12.5 mm, removed and counted: `scc lbox run --mix 30C --dim 2 --json`,
+        # "spilled_fraction"); every other mix keeps 0 spilled. Conservation with the spill
+        # counted is asserted in tests/lbox_hard_cases.rs.
+        limit = 0.08 if r["mix"] == "30C" else 0.02
+        assert -limit < o["volume_error"] < 0.02, (r["mix"], o["volume_error"])
 
 
 def test_rest_is_reported_consistently(results):
     # Rest (front, H1, H2 within 1 mm for 0.25 s, src/lbox/stop.rs) is not required by 4 s at
     # this resolution; when declared, the run ended early.
+    # Rest may also be declared in the last communication interval (30C: at 3.92 s), where
+    # the run ends at end_time all the same.
     for r in results[0]:
         o = r["outputs"]
-        assert o["flow_stopped"] == (o["time"] < COARSE["end_time"] - 1e-9), r["mix"]
+        stops = [bool(h["flow_stopped"]) for h in o["history"]]
+        if o["flow_stopped"]:
+            # the run ended at the first communication point at rest
+            assert stops[-1] and not any(stops[:-1]), r["mix"]
+            assert o["time"] <= COARSE["end_time"] + 1e-9, r["mix"]
+        else:
+            assert not any(stops) and o["time"] >= COARSE["end_time"] - 1e-9, r["mix"]
