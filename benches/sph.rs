@@ -291,6 +291,11 @@ fn main() {
         // Side by side: the pressure tolerance the sweep shows to give the same front.
         let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
         reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
+        // The two-level preconditioner (sph::coarse), aggregates of 4 r0.
+        let two_level = Params { pressure_coarse_cells: 4.0, ..Params::default() };
+        reference_scene(simulated, "two-level preconditioner", two_level, true);
+        let both = Params { pressure_tolerance: 1e-4, ..two_level };
+        reference_scene(simulated, "two-level, tolerance 1e-4", both, true);
     }
     if args.iter().any(|a| a == "huppert") {
         huppert_convergence();

@@ -152,6 +152,56 @@ pub fn conjugate_gradient<T: Unknown>(
     SolveReport { iterations, relative_residual, converged: relative_residual <= tolerance }
 }
 
+/// Solves `A x = b` from the initial guess in `x` with a general symmetric positive definite
+/// preconditioner: `precondition(r, z)` writes `z = M^-1 r`. Unknowns with a zero row in
+/// `M^-1` keep their initial value, as with [`conjugate_gradient`].
+pub fn preconditioned_conjugate_gradient(
+    apply: impl Fn(&[f64], &mut [f64]) + Sync,
+    precondition: impl Fn(&[f64], &mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveReport {
+    let n = b.len();
+    let norm_b = dot(b, b).sqrt();
+    if norm_b == 0.0 || n == 0 {
+        x.par_iter_mut().for_each(|v| *v = 0.0);
+        return SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+    }
+    let mut product = vec![0.0; n];
+    apply(x, &mut product);
+    let mut residual: Vec<f64> = b.par_iter().zip(&product).map(|(&bi, &ai)| bi - ai).collect();
+    let mut z = vec![0.0; n];
+    precondition(&residual, &mut z);
+    let mut direction = z.clone();
+    let mut rz = dot(&residual, &z);
+    let mut norm_r = dot(&residual, &residual).sqrt();
+    let mut iterations = 0;
+    while norm_r > tolerance * norm_b && iterations < max_iterations {
+        apply(&direction, &mut product);
+        let curvature = dot(&direction, &product);
+        if curvature.is_nan() || curvature <= 0.0 {
+            break;
+        }
+        let alpha = rz / curvature;
+        x.par_iter_mut().zip(&direction).for_each(|(xi, &d)| *xi += alpha * d);
+        residual.par_iter_mut().zip(&product).for_each(|(r, &q)| *r -= alpha * q);
+        precondition(&residual, &mut z);
+        let rz_next = dot(&residual, &z);
+        let beta = rz_next / rz;
+        rz = rz_next;
+        direction.par_iter_mut().zip(&z).for_each(|(d, &zi)| *d = zi + beta * *d);
+        norm_r = dot(&residual, &residual).sqrt();
+        iterations += 1;
+        if !norm_r.is_finite() {
+            break;
+        }
+    }
+    let relative_residual = norm_r / norm_b;
+    SolveReport { iterations, relative_residual, converged: relative_residual <= tolerance }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

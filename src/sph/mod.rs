@@ -21,6 +21,7 @@
 //! ```
 
 pub mod boundary;
+pub mod coarse;
 pub mod correction;
 pub mod free_surface;
 pub mod kernel;
@@ -101,6 +102,11 @@ pub struct Params<const D: usize> {
     pub reorder_interval: usize,
     /// Cap of the effective viscosity (Pa s). Default: none (infinity).
     pub max_viscosity: f64,
+    /// Width of the aggregates of the pressure solve's two-level preconditioner
+    /// ([`coarse`]), in units of r0; 0 is Jacobi only. Default 0, so that results stay those
+    /// validated with Jacobi; 4 (64 particles an aggregate in 3D, 16 in 2D) cuts the
+    /// reference scene's iterations from 86 to 26 per step (docs/BENCHMARKS.md).
+    pub pressure_coarse_cells: f64,
     /// Incremental projection: the viscous predictor includes the lagged pressure gradient
     /// `-grad p_n / rho`, which the projection then takes back out. Default true; false is
     /// the thesis's non-incremental scheme (§3.8), kept for comparison.
@@ -138,6 +144,7 @@ impl<const D: usize> Default for Params<D> {
             max_shift: 0.1,
             reorder_interval: 20,
             max_viscosity: f64::INFINITY,
+            pressure_coarse_cells: 0.0,
             incremental_pressure: true,
             escape: None,
         }
@@ -160,6 +167,7 @@ impl<const D: usize> Params<D> {
         check::positive("minimum time step", self.min_dt)?;
         check::in_range("pressure tolerance", self.pressure_tolerance, 1e-14, 0.1)?;
         check::in_range("viscosity tolerance", self.viscosity_tolerance, 1e-14, 0.1)?;
+        check::in_range("coarse aggregate width", self.pressure_coarse_cells, 0.0, 100.0)?;
         check::in_range("accepted residual", self.accept_residual, 0.0, 1.0)?;
         check::in_range("density invariance weight", self.density_invariance, 0.0, 1.0)?;
         check::in_range(

@@ -36,7 +36,10 @@
 //! step's pressure.
 
 use super::boundary::{Walls, mirror_pressure};
-use super::linear_solver::{SolveReport, conjugate_gradient, sum_over};
+use super::coarse::CoarseLevel;
+use super::linear_solver::{
+    SolveReport, conjugate_gradient, preconditioned_conjugate_gradient, sum_over,
+};
 use super::neighbours::NeighbourList;
 use super::{Matrix, Vector};
 use rayon::prelude::*;
@@ -73,6 +76,10 @@ pub struct PressureProblem<'a, const D: usize> {
     pub previous_gradient: &'a [Vector<D>],
     /// What is solved for.
     pub mode: PressureMode,
+    /// Positions of the fluid particles (for the coarse level's aggregates).
+    pub positions: &'a [Vector<D>],
+    /// Width of the coarse level's aggregates (m); `None`: Jacobi only.
+    pub coarse_width: Option<f64>,
 }
 
 /// The two Poisson problems of a step.
@@ -221,8 +228,22 @@ pub fn solve<const D: usize>(
             };
         });
     };
-    let report =
-        conjugate_gradient(apply, &inverse_diagonal, &rhs, pressure, tolerance, max_iterations);
+    let coarse = problem.coarse_width.and_then(|width| {
+        CoarseLevel::build(list, problem.positions, &active, &diagonal, shift, width)
+    });
+    let report = match &coarse {
+        Some(level) => preconditioned_conjugate_gradient(
+            apply,
+            |r, z| level.precondition(&inverse_diagonal, r, z),
+            &rhs,
+            pressure,
+            tolerance,
+            max_iterations,
+        ),
+        None => {
+            conjugate_gradient(apply, &inverse_diagonal, &rhs, pressure, tolerance, max_iterations)
+        }
+    };
     if dirichlet == 0 && active_count > 0 {
         let mean = sum_over(n, |i| pressure[i]) / active_count as f64;
         pressure.par_iter_mut().for_each(|p| *p -= mean);

@@ -586,6 +586,9 @@ impl<const D: usize> Simulation<D> {
                 relaxation_time: dt,
                 previous_gradient: &self.pressure_gradient,
                 mode: pressure::PressureMode::Projection,
+                positions: &self.positions[..self.fluid_count],
+                coarse_width: (self.params.pressure_coarse_cells > 0.0)
+                    .then_some(self.params.pressure_coarse_cells * self.scene.spacing),
             };
             let pressure_report = pressure::solve(
                 &problem,
@@ -630,6 +633,9 @@ impl<const D: usize> Simulation<D> {
                 relaxation_time: dt,
                 previous_gradient: &self.pressure_gradient,
                 mode: pressure::PressureMode::DensityCorrection,
+                positions: &self.positions[..self.fluid_count],
+                coarse_width: (self.params.pressure_coarse_cells > 0.0)
+                    .then_some(self.params.pressure_coarse_cells * self.scene.spacing),
             };
             let report = pressure::solve(
                 &problem,
