@@ -236,51 +236,46 @@ impl<const D: usize> CellGrid<D> {
         if low > high {
             return;
         }
-        let mut offset = [-1isize; D];
-        loop {
-            let mut cell = [0isize; D];
+        self.for_each_cell_around(&centre, 1, |mut cell| {
             cell[0] = low;
-            let mut inside = true;
-            for d in 1..D {
-                let k = centre[d] + offset[d];
-                if self.periodic[d] {
-                    cell[d] = k.rem_euclid(self.dims[d] as isize);
-                } else if k < 0 || k >= self.dims[d] as isize {
-                    inside = false;
-                } else {
-                    cell[d] = k;
-                }
+            let first = self.linear(&cell);
+            let last = first + (high - low) as usize;
+            for &j in &self.sorted[self.start[first] as usize..self.start[last + 1] as usize] {
+                visit(j as usize);
             }
-            if inside {
-                let first = self.linear(&cell);
-                let last = first + (high - low) as usize;
-                for &j in &self.sorted[self.start[first] as usize..self.start[last + 1] as usize] {
-                    visit(j as usize);
-                }
-            }
-            let mut d = 1;
-            loop {
-                if d == D {
-                    return;
-                }
-                offset[d] += 1;
-                if offset[d] <= 1 {
-                    break;
-                }
-                offset[d] = -1;
-                d += 1;
-            }
-        }
+        });
     }
 
     /// [`CellGrid::for_each_candidate`] one cell at a time.
     fn for_each_candidate_by_cell(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
         let centre = self.cell_of(x);
-        let mut offset = [-1isize; D];
+        self.for_each_cell_around(&centre, 0, |cell| {
+            let c = self.linear(&cell);
+            for &j in &self.sorted[self.start[c] as usize..self.start[c + 1] as usize] {
+                visit(j as usize);
+            }
+        });
+    }
+
+    /// Calls `visit(cell)` for the cells of the grid at offsets {-1, 0, 1} from `centre` along
+    /// the axes `first_axis..D` (the axes below keep `centre`'s coordinate), periodic axes
+    /// wrapped, cells outside a non-periodic axis skipped; the lowest axis varies fastest,
+    /// matching the memory order.
+    #[inline]
+    fn for_each_cell_around(
+        &self,
+        centre: &[isize; D],
+        first_axis: usize,
+        mut visit: impl FnMut([isize; D]),
+    ) {
+        let mut offset = [0isize; D];
+        for o in offset.iter_mut().skip(first_axis) {
+            *o = -1;
+        }
         loop {
-            let mut cell = [0isize; D];
+            let mut cell = *centre;
             let mut inside = true;
-            for d in 0..D {
+            for d in first_axis..D {
                 let k = centre[d] + offset[d];
                 if self.periodic[d] {
                     cell[d] = k.rem_euclid(self.dims[d] as isize);
@@ -291,13 +286,9 @@ impl<const D: usize> CellGrid<D> {
                 }
             }
             if inside {
-                let c = self.linear(&cell);
-                for &j in &self.sorted[self.start[c] as usize..self.start[c + 1] as usize] {
-                    visit(j as usize);
-                }
+                visit(cell);
             }
-            // Odometer over the offsets {-1, 0, 1}^D; x fastest, matching the memory order.
-            let mut d = 0;
+            let mut d = first_axis;
             loop {
                 if d == D {
                     return;
