@@ -514,6 +514,8 @@ impl<const D: usize> Simulation<D> {
         let incremental = self.params.incremental_pressure;
         let split_density = self.params.density_correction == DensityCorrection::Displacement
             && self.params.density_invariance > 0.0;
+        let coarse_width = (self.params.pressure_coarse_cells > 0.0)
+            .then_some(self.params.pressure_coarse_cells * self.scene.spacing);
         let bootstrap = incremental && self.steps == 0 && self.pressure.iter().all(|&p| p == 0.0);
         let mut lagged_pressure = self.pressure.clone();
         let mut passes = if bootstrap { 2 } else { 1 };
@@ -587,8 +589,7 @@ impl<const D: usize> Simulation<D> {
                 previous_gradient: &self.pressure_gradient,
                 mode: pressure::PressureMode::Projection,
                 positions: &self.positions[..self.fluid_count],
-                coarse_width: (self.params.pressure_coarse_cells > 0.0)
-                    .then_some(self.params.pressure_coarse_cells * self.scene.spacing),
+                coarse_width,
             };
             let pressure_report = pressure::solve(
                 &problem,
@@ -634,8 +635,7 @@ impl<const D: usize> Simulation<D> {
                 previous_gradient: &self.pressure_gradient,
                 mode: pressure::PressureMode::DensityCorrection,
                 positions: &self.positions[..self.fluid_count],
-                coarse_width: (self.params.pressure_coarse_cells > 0.0)
-                    .then_some(self.params.pressure_coarse_cells * self.scene.spacing),
+                coarse_width,
             };
             let report = pressure::solve(
                 &problem,
