@@ -287,15 +287,23 @@ fn main() {
         // SCC_REFERENCE_TIME=0.2 for a quick look; the comparison is per simulated second.
         let simulated =
             std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
-        reference_scene(simulated, "default parameters", Params::default(), true);
-        // Side by side: the pressure tolerance the sweep shows to give the same front.
+        // The default: the two-level preconditioner (sph::coarse, aggregates of 4 r0, about
+        // 900 of them here), side by side with Jacobi alone and with the pressure tolerance
+        // the sweep shows to give the same front.
+        let default = reference_scene(simulated, "default parameters", Params::default(), true);
         let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
-        reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
-        // The two-level preconditioner (sph::coarse), aggregates of 4 r0.
-        let two_level = Params { pressure_coarse_cells: 4.0, ..Params::default() };
-        reference_scene(simulated, "two-level preconditioner", two_level, true);
-        let both = Params { pressure_tolerance: 1e-4, ..two_level };
-        reference_scene(simulated, "two-level, tolerance 1e-4", both, true);
+        let loose = reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
+        let jacobi = Params { pressure_coarse_cells: 0.0, ..Params::default() };
+        let jacobi = reference_scene(simulated, "Jacobi preconditioner only", jacobi, true);
+        for (label, run) in [("default", &default), ("tolerance 1e-4", &loose)] {
+            println!(
+                "{label}: {:.2}x the wall time of Jacobi, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
+                run.wall / jacobi.wall,
+                1e3 * (run.front - jacobi.front),
+                run.volume_error,
+                jacobi.volume_error
+            );
+        }
     }
     if args.iter().any(|a| a == "huppert") {
         huppert_convergence();

@@ -78,26 +78,75 @@ fn viscous_tank_stays_hydrostatic_with_the_incremental_projection() {
     assert!(volume > 1e-2 || pressure > 0.1, "the non-incremental scheme no longer fails");
 }
 
+/// A tank deep enough (40 x 80 particles, 200 aggregates of 4 x 4) for the default pressure
+/// solve to use its two-level preconditioner: the same criteria as the shallow tanks, and the
+/// same pressure field as Jacobi alone to within both solves' tolerance.
+#[test]
+fn deep_tank_with_the_two_level_preconditioner_stays_hydrostatic() {
+    let run = |params: Params<2>| {
+        let scene = cases::hydrostatic_tank::<2>(0.5, 1.0, 0.0125, Fluid::water()).unwrap();
+        let mut simulation = Simulation::new(scene, params).unwrap();
+        let (mut coarse, mut iterations, mut steps, mut volume) = (usize::MAX, 0, 0, 0.0f64);
+        simulation
+            .advance_to(1.0, |info| {
+                coarse = coarse.min(info.pressure.coarse_unknowns);
+                iterations += info.pressure.iterations;
+                steps += 1;
+                volume = volume.max(info.volume_error.abs());
+            })
+            .unwrap();
+        (simulation, coarse, iterations as f64 / steps as f64, volume)
+    };
+    let (two_level, coarse, two_level_iterations, volume) = run(Params::default());
+    let jacobi_params = Params { pressure_coarse_cells: 0.0, ..Params::default() };
+    let (jacobi, none, jacobi_iterations, _) = run(jacobi_params);
+    println!(
+        "coarse unknowns at least {coarse}; CG iterations per step {two_level_iterations:.1} \
+         (Jacobi {jacobi_iterations:.1}); volume {volume:.2e}"
+    );
+    assert!(coarse >= 100 && none == 0, "coarse level: {coarse} / {none} unknowns");
+    assert!(2.0 * two_level_iterations < jacobi_iterations);
+    assert!(volume < 1e-3, "volume drift {volume}");
+    let top = two_level.positions().iter().map(|x| x[1]).fold(f64::MIN, f64::max);
+    let g = 9.81;
+    for (i, (x, p)) in two_level.positions().iter().zip(two_level.pressures()).enumerate() {
+        let below = top - x[1];
+        if below > 1.5 * 0.0125 {
+            let hydrostatic = 1000.0 * g * below;
+            assert!((p - hydrostatic).abs() < 0.02 * hydrostatic, "{p} vs {hydrostatic}");
+            // Same positions (both at rest), pressures within the two solves' tolerances.
+            assert!((p - jacobi.pressures()[i]).abs() < 1e-3 * hydrostatic);
+        }
+    }
+    assert!(two_level.max_speed() < 0.01 * (g * 1.0f64).sqrt());
+}
+
+/// A small column (Jacobi alone) and one 50 x 50 particles (the two-level preconditioner,
+/// whose sparse Cholesky runs sequentially).
 #[test]
 fn runs_are_bit_identical_for_one_and_two_threads() {
-    let run = |threads: usize| {
+    let run = |threads: usize, column: [f64; 2]| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let scene =
-                cases::dam_break::<2>(&[0.1, 0.2], &[0.4, 0.3], 0.01, Fluid::water()).unwrap();
+            let domain = [4.0 * column[0], 1.5 * column[1]];
+            let scene = cases::dam_break::<2>(&column, &domain, 0.01, Fluid::water()).unwrap();
             let mut simulation = Simulation::new(scene, Params::default()).unwrap();
-            simulation.advance_to(0.05, |_| {}).unwrap();
-            (simulation.positions().to_vec(), simulation.pressures().to_vec())
+            let mut coarse = 0;
+            simulation.advance_to(0.05, |info| coarse = info.pressure.coarse_unknowns).unwrap();
+            (simulation.positions().to_vec(), simulation.pressures().to_vec(), coarse)
         })
     };
-    let (x1, p1) = run(1);
-    let (x2, p2) = run(2);
-    assert!(
-        x1.iter()
-            .zip(&x2)
-            .all(|(a, b)| a.iter().zip(b.iter()).all(|(u, v)| u.to_bits() == v.to_bits()))
-    );
-    assert!(p1.iter().zip(&p2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    for (column, two_level) in [([0.1, 0.2], false), ([0.5, 0.5], true)] {
+        let (x1, p1, coarse) = run(1, column);
+        let (x2, p2, _) = run(2, column);
+        assert_eq!(coarse > 0, two_level, "{column:?}: {coarse} coarse unknowns");
+        assert!(
+            x1.iter()
+                .zip(&x2)
+                .all(|(a, b)| a.iter().zip(b.iter()).all(|(u, v)| u.to_bits() == v.to_bits()))
+        );
+        assert!(p1.iter().zip(&p2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
 }
 
 /// A Bingham layer (tau_y 17 Pa, eta 1 Pa s) 30 mm deep at rest for 2 s: nothing may move.

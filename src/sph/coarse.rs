@@ -37,8 +37,9 @@ const NONE: u32 = u32::MAX;
 impl CoarseLevel {
     /// Builds `A_c` for the operator `(A p)_i = shift d_i p_i + sum_k a_k (p_i - p_j(k))`
     /// over the fluid pairs of the active rows (the pressure operator), and factors it.
-    /// Returns `None` when there is nothing to coarsen or the factorisation fails (the
-    /// caller then falls back to Jacobi).
+    /// Returns `None` when there are fewer than `min_aggregates` aggregates (too little depth
+    /// for the coarse solve to pay, see [`crate::sph::Params::pressure_coarse_min_aggregates`])
+    /// or the factorisation fails; the caller then falls back to Jacobi.
     pub fn build<const D: usize>(
         list: &NeighbourList<D>,
         positions: &[Vector<D>],
@@ -46,6 +47,7 @@ impl CoarseLevel {
         diagonal: &[f64],
         shift: f64,
         width: f64,
+        min_aggregates: usize,
     ) -> Option<Self> {
         let n = list.len();
         // Aggregates: the occupied cells of a grid over the active particles, numbered in
@@ -89,7 +91,7 @@ impl CoarseLevel {
             m += 1;
         }
         let m = m as usize;
-        if m < 2 {
+        if m < min_aggregates.max(2) {
             return None;
         }
         let aggregate: Vec<u32> =
@@ -265,7 +267,7 @@ mod tests {
             .collect();
         let mut jacobi = vec![0.0; n];
         let plain = conjugate_gradient(apply, &inverse, &b, &mut jacobi, 1e-10, 5000);
-        let level = CoarseLevel::build(&list, &positions, &active, &diagonal, shift, 0.04)
+        let level = CoarseLevel::build(&list, &positions, &active, &diagonal, shift, 0.04, 2)
             .expect("a coarse level");
         assert_eq!(level.len(), 6 * 12);
         let mut two_level = vec![0.0; n];
@@ -295,6 +297,14 @@ mod tests {
     fn nothing_to_coarsen_gives_no_level() {
         let (positions, list, _, diagonal) = column();
         let none = vec![false; positions.len()];
-        assert!(CoarseLevel::build(&list, &positions, &none, &diagonal, 1e-6, 0.04).is_none());
+        assert!(CoarseLevel::build(&list, &positions, &none, &diagonal, 1e-6, 0.04, 2).is_none());
+        // 72 aggregates: below a minimum of 73 the level is not built.
+        let active = vec![true; positions.len()];
+        assert!(
+            CoarseLevel::build(&list, &positions, &active, &diagonal, 1e-6, 0.04, 72).is_some()
+        );
+        assert!(
+            CoarseLevel::build(&list, &positions, &active, &diagonal, 1e-6, 0.04, 73).is_none()
+        );
     }
 }

@@ -65,6 +65,8 @@ pub struct SolveReport {
     pub relative_residual: f64,
     /// Whether the tolerance was reached.
     pub converged: bool,
+    /// Unknowns of the coarse level of a two-level preconditioner (0: none was used).
+    pub coarse_unknowns: usize,
 }
 
 const CHUNK: usize = 2048;
@@ -97,7 +99,12 @@ pub fn conjugate_gradient<T: Unknown>(
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 || n == 0 {
         x.par_iter_mut().for_each(|v| *v = T::zero());
-        return SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+        return SolveReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+            coarse_unknowns: 0,
+        };
     }
     let mut product = vec![T::zero(); n];
     apply(x, &mut product);
@@ -149,7 +156,12 @@ pub fn conjugate_gradient<T: Unknown>(
         }
     }
     let relative_residual = norm_r / norm_b;
-    SolveReport { iterations, relative_residual, converged: relative_residual <= tolerance }
+    SolveReport {
+        iterations,
+        relative_residual,
+        converged: relative_residual <= tolerance,
+        coarse_unknowns: 0,
+    }
 }
 
 /// Solves `A x = b` from the initial guess in `x` with a general symmetric positive definite
@@ -167,7 +179,12 @@ pub fn preconditioned_conjugate_gradient(
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 || n == 0 {
         x.par_iter_mut().for_each(|v| *v = 0.0);
-        return SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+        return SolveReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+            coarse_unknowns: 0,
+        };
     }
     let mut product = vec![0.0; n];
     apply(x, &mut product);
@@ -199,7 +216,12 @@ pub fn preconditioned_conjugate_gradient(
         }
     }
     let relative_residual = norm_r / norm_b;
-    SolveReport { iterations, relative_residual, converged: relative_residual <= tolerance }
+    SolveReport {
+        iterations,
+        relative_residual,
+        converged: relative_residual <= tolerance,
+        coarse_unknowns: 0,
+    }
 }
 
 #[cfg(test)]

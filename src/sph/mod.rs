@@ -103,10 +103,17 @@ pub struct Params<const D: usize> {
     /// Cap of the effective viscosity (Pa s). Default: none (infinity).
     pub max_viscosity: f64,
     /// Width of the aggregates of the pressure solve's two-level preconditioner
-    /// ([`coarse`]), in units of r0; 0 is Jacobi only. Default 0, so that results stay those
-    /// validated with Jacobi; 4 (64 particles an aggregate in 3D, 16 in 2D) cuts the
-    /// reference scene's iterations from 86 to 26 per step (docs/BENCHMARKS.md).
+    /// ([`coarse`]), in units of r0; 0 is Jacobi only. Default 4 (64 particles an aggregate
+    /// in 3D, 16 in 2D): it cuts the reference scene's iterations from 86 to 26 per step
+    /// (docs/BENCHMARKS.md).
     pub pressure_coarse_cells: f64,
+    /// Fewest aggregates for which the two-level preconditioner is used; below, Jacobi alone.
+    /// Jacobi CG needs about as many iterations as the fluid is particles deep, so the coarse
+    /// solve pays only on a deep fluid. Default 100, from the break-even measured side by
+    /// side (docs/BENCHMARKS.md): a 2D column 20 particles wide (50 aggregates) runs in the
+    /// same time either way, one 40 wide (200) 3.5x faster with the coarse level; the 3D
+    /// L-box at 12.5 mm (48) 0.85x, at 16.7 mm (20) 1.0x, the 2D one at 12.5 mm (24) 1.35x.
+    pub pressure_coarse_min_aggregates: usize,
     /// Incremental projection: the viscous predictor includes the lagged pressure gradient
     /// `-grad p_n / rho`, which the projection then takes back out. Default true; false is
     /// the thesis's non-incremental scheme (§3.8), kept for comparison.
@@ -144,7 +151,8 @@ impl<const D: usize> Default for Params<D> {
             max_shift: 0.1,
             reorder_interval: 20,
             max_viscosity: f64::INFINITY,
-            pressure_coarse_cells: 0.0,
+            pressure_coarse_cells: 4.0,
+            pressure_coarse_min_aggregates: 100,
             incremental_pressure: true,
             escape: None,
         }

@@ -80,6 +80,8 @@ pub struct PressureProblem<'a, const D: usize> {
     pub positions: &'a [Vector<D>],
     /// Width of the coarse level's aggregates (m); `None`: Jacobi only.
     pub coarse_width: Option<f64>,
+    /// Fewest aggregates for which the coarse level is built.
+    pub coarse_min_aggregates: usize,
 }
 
 /// The two Poisson problems of a step.
@@ -229,17 +231,28 @@ pub fn solve<const D: usize>(
         });
     };
     let coarse = problem.coarse_width.and_then(|width| {
-        CoarseLevel::build(list, problem.positions, &active, &diagonal, shift, width)
+        CoarseLevel::build(
+            list,
+            problem.positions,
+            &active,
+            &diagonal,
+            shift,
+            width,
+            problem.coarse_min_aggregates,
+        )
     });
     let report = match &coarse {
-        Some(level) => preconditioned_conjugate_gradient(
-            apply,
-            |r, z| level.precondition(&inverse_diagonal, r, z),
-            &rhs,
-            pressure,
-            tolerance,
-            max_iterations,
-        ),
+        Some(level) => SolveReport {
+            coarse_unknowns: level.len(),
+            ..preconditioned_conjugate_gradient(
+                apply,
+                |r, z| level.precondition(&inverse_diagonal, r, z),
+                &rhs,
+                pressure,
+                tolerance,
+                max_iterations,
+            )
+        },
         None => {
             conjugate_gradient(apply, &inverse_diagonal, &rhs, pressure, tolerance, max_iterations)
         }

@@ -590,6 +590,7 @@ impl<const D: usize> Simulation<D> {
                 mode: pressure::PressureMode::Projection,
                 positions: &self.positions[..self.fluid_count],
                 coarse_width,
+                coarse_min_aggregates: self.params.pressure_coarse_min_aggregates,
             };
             let pressure_report = pressure::solve(
                 &problem,
@@ -636,6 +637,7 @@ impl<const D: usize> Simulation<D> {
                 mode: pressure::PressureMode::DensityCorrection,
                 positions: &self.positions[..self.fluid_count],
                 coarse_width,
+                coarse_min_aggregates: self.params.pressure_coarse_min_aggregates,
             };
             let report = pressure::solve(
                 &problem,
