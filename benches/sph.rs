@@ -4,7 +4,7 @@
 //! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
 //! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
 //! its time step and pressure tolerance against the front error, `-- huppert` the viscous
-//! current at four spacings;
+//! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity;
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -260,6 +260,48 @@ fn huppert_convergence() {
     }
 }
 
+/// Bingham slumps (tau_y 17 Pa, m = 1000 s, the 0.1 x 0.1 m box of `tests/sph_dam_break.rs`,
+/// r0 = 5 mm) over the plastic viscosity: the front and the heights (top particle + r0/2)
+/// over the lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))` at 0.15 / 0.3 / 0.5 /
+/// 0.7 / 0.85 x_f, run straight to the end time (docs/SPH.md, Known limitations).
+fn bingham_slumps() {
+    let (rho, tau, spacing) = (1000.0, 17.0, 0.005);
+    println!(
+        "| eta (Pa s) | end (s) | front (m) | front 1 s before | heights / lubrication | wall s |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for (eta, end) in [(1.0, 3.0), (1.5, 16.0), (2.0, 16.0), (5.0, 8.0)] {
+        let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
+        let fluid = Fluid { density: rho, rheology };
+        let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
+        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+        let clock = Instant::now();
+        simulation.advance_to(end - 1.0, |_| {}).unwrap();
+        let earlier = simulation.front_position(0).unwrap();
+        simulation.advance_to(end, |_| {}).unwrap();
+        let front = simulation.front_position(0).unwrap();
+        let heights: Vec<String> = [0.15, 0.3, 0.5, 0.7, 0.85]
+            .iter()
+            .map(|f| {
+                let x = f * front;
+                let top = simulation
+                    .positions()
+                    .iter()
+                    .filter(|p| (p[0] - x).abs() < 0.01)
+                    .map(|p| p[1])
+                    .fold(0.0, f64::max)
+                    + spacing / 2.0;
+                format!("{:.3}", top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt())
+            })
+            .collect();
+        println!(
+            "| {eta} | {end} | {front:.4} | {earlier:.4} | {} | {:.1} |",
+            heights.join(" / "),
+            clock.elapsed().as_secs_f64()
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let table = !args.iter().any(|a| a == "no-table");
@@ -304,6 +346,9 @@ fn main() {
                 jacobi.volume_error
             );
         }
+    }
+    if args.iter().any(|a| a == "bingham") {
+        bingham_slumps();
     }
     if args.iter().any(|a| a == "huppert") {
         huppert_convergence();

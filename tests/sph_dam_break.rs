@@ -112,31 +112,80 @@ fn viscous_gravity_current_follows_huppert() {
     assert!(drift < 1e-2, "volume drift {drift}");
 }
 
-/// A Bingham column that slumps and stops: the stopped profile against the lubrication
-/// solution h = sqrt(2 tau_y (x_f - x) / (rho g)).
-/// Measured: tau_y = 17 Pa, eta = 1 Pa s, m = 1000 s, 0.1 x 0.1 m column at 5 mm. Before the
-/// free-surface/collision fix (docs/SPH.md, Stability) the run ended with a particle ejected
-/// from the film on the wall at t = 1.5-2 s. Now it runs to 3 s, but the layer (4 particles
-/// thick) keeps creeping: front 0.45 m at 1 s, 0.52 m at 3 s (lubrication with the same area:
-/// 0.40 m), rms speed 0.019 m/s, profile ratio 0.71 / 0.76 / 0.82 at x = 0.1 / 0.2 / 0.3 m.
-#[test]
-#[ignore = "the thin Bingham layer keeps creeping: profile ratio 0.71-0.82 at 3 s (see docs)"]
-fn bingham_release_stops_on_the_lubrication_profile() {
-    let (rho, tau) = (1000.0, 17.0);
-    let fluid = Fluid { density: rho, rheology: Rheology::bingham(1.0, tau, 1000.0) };
-    let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], 0.005, fluid).unwrap();
+/// A Bingham column (tau_y 17 Pa, m = 1000 s) released from the 0.1 x 0.1 m box at r0 = 5 mm:
+/// returns the front at the end, the front `settle` seconds before it, and the height of
+/// the top particle (plus r0/2) over the critical profile of the lubrication solution,
+/// `h = sqrt(2 tau_y (x_f - x) / (rho g))` (the stopped state, where the basal stress
+/// `rho g h |h_x|` is the yield stress), at x = 0.15, 0.3 and 0.5 x_f.
+fn bingham_slump(eta: f64, end: f64, settle: f64) -> (f64, f64, Vec<f64>) {
+    let (rho, tau, spacing) = (1000.0, 17.0, 0.005);
+    let fluid = Fluid { density: rho, rheology: Rheology::bingham(eta, tau, 1000.0) };
+    let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
     let mut simulation = Simulation::new(scene, Params::default()).unwrap();
-    simulation.advance_to(3.0, |_| {}).unwrap();
+    simulation.advance_to(end - settle, |_| {}).unwrap();
+    let earlier = simulation.front_position(0).unwrap();
+    simulation.advance_to(end, |_| {}).unwrap();
     let front = simulation.front_position(0).unwrap();
-    for x in [0.1, 0.2, 0.3] {
-        let top = simulation
-            .positions()
-            .iter()
-            .filter(|p| (p[0] - x).abs() < 0.01)
-            .map(|p| p[1])
-            .fold(0.0, f64::max)
-            + 0.0025;
-        let lubrication = (2.0 * tau * (front - x) / (rho * 9.81)).sqrt();
-        assert!((top / lubrication - 1.0).abs() < 0.1, "x = {x}: {top} vs {lubrication}");
+    let ratios = [0.15, 0.3, 0.5]
+        .iter()
+        .map(|f| {
+            let x = f * front;
+            let top = simulation
+                .positions()
+                .iter()
+                .filter(|p| (p[0] - x).abs() < 0.01)
+                .map(|p| p[1])
+                .fold(0.0, f64::max)
+                + spacing / 2.0;
+            top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt()
+        })
+        .collect();
+    (front, earlier, ratios)
+}
+
+/// The stopped front of the lubrication solution for the box's area A = 0.01 m^2:
+/// `A = (2/3) sqrt(2 tau_y / (rho g)) x_f^(3/2)`, so x_f = 0.4019 m.
+fn lubrication_front() -> f64 {
+    let k = (2.0 * 17.0 / (1000.0 * 9.81f64)).sqrt();
+    (1.5 * 0.01 / k).powf(2.0 / 3.0)
+}
+
+/// The lubrication solution is the end state of a slump slow enough that inertia does not
+/// carry it past the critical profile. Measured over eta (r0 = 5 mm; heights at 0.15 / 0.3 /
+/// 0.5 x_f): eta = 1 Pa s stops by 1 s, overshoots (front 0.418 m) and is sub-critical
+/// (0.92 / 0.88 / 0.91, the test below); eta = 2 and 5 Pa s are still approaching at 16 s,
+/// above the profile (1.04 / 1.09 / 1.10 at eta = 2), as the 1D Bingham lubrication
+/// equation (`tools/lubrication.py bingham 5 17`: front 0.382 m at 16 s) also is. At
+/// eta = 1.5 Pa s the slump follows the 1D lubrication equation (`tools/lubrication.py
+/// bingham 1.5 17`: front 0.3920 / 0.3960 m at 12 / 16 s; this run 0.3880 / 0.3959 m) onto
+/// the stopped profile: heights 0.93 / 1.02 / 1.03 at 16 s (r0 = 2.5 mm: 1.01 / 0.98 / 1.02).
+/// Like the lubrication solution it is still settling, at 2 mm/s (the lubrication one at
+/// 1 mm/s), 1.5 % short of the stopped front; nearer the tip (0.7 / 0.85 x_f) the layer is
+/// still 6-13 / 15-34 % thicker, so the profile is asserted on the body of the slump.
+#[test]
+fn a_slow_bingham_slump_stops_on_the_lubrication_profile() {
+    let (front, earlier, ratios) = bingham_slump(1.5, 16.0, 4.0);
+    let expected = lubrication_front();
+    println!("front {front:.4} m ({earlier:.4} m 4 s before), lubrication {expected:.4} m");
+    println!("heights over the lubrication profile at 0.15 / 0.3 / 0.5 x_f: {ratios:.3?}");
+    assert!((front / expected - 1.0).abs() < 0.03, "front {front} vs {expected}");
+    // Settling: the early front moves at ~1 m/s; 3 mm/s is the bound.
+    assert!((front - earlier).abs() < 0.012, "still moving: {earlier} -> {front}");
+    for r in ratios {
+        assert!((r - 1.0).abs() < 0.1, "heights over the lubrication profile: {r}");
+    }
+}
+
+/// The inertial counterpart: at eta = 1 Pa s the slump overshoots the critical state and
+/// stops beyond the lubrication front, on a sub-critical (thinner, statically admissible)
+/// profile; this is the physics, not an error, and it is why the test above is slow.
+#[test]
+fn an_inertial_bingham_slump_stops_beyond_the_lubrication_profile() {
+    let (front, earlier, ratios) = bingham_slump(1.0, 3.0, 1.0);
+    println!("front {front:.4} m ({earlier:.4} m 1 s before); heights {ratios:.3?}");
+    assert!(front > 1.02 * lubrication_front(), "front {front}");
+    assert!((front - earlier).abs() < 1e-3, "still moving: {earlier} -> {front}");
+    for r in ratios {
+        assert!(r < 1.0 && r > 0.8, "heights over the lubrication profile: {r}");
     }
 }

@@ -1,4 +1,5 @@
-//! Jacobi-preconditioned conjugate gradients, matrix-free and deterministic.
+//! Preconditioned conjugate gradients (Jacobi, or any SPD preconditioner), matrix-free and
+//! deterministic.
 //!
 //! Both implicit systems of a step — the pressure Poisson equation (scalar unknowns) and the
 //! implicit viscous update (vector unknowns) — are symmetric positive definite and change

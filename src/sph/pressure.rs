@@ -32,8 +32,8 @@
 //! wall velocity `v_wall + (g - a_w) dt` in the divergence enforces no penetration
 //! (condition 2); only its normal component enters. A fluid without any free surface (the periodic channel) has a pure Neumann
 //! problem: its right-hand side is projected onto zero mean and the pressure is returned with
-//! zero mean. The system is solved by Jacobi-preconditioned CG warm-started from the previous
-//! step's pressure.
+//! zero mean. The system is solved by CG warm-started from the previous step's pressure,
+//! preconditioned by Jacobi plus, on a deep fluid, the coarse level of [`super::coarse`].
 
 use super::boundary::{Walls, mirror_pressure};
 use super::coarse::CoarseLevel;
