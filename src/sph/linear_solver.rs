@@ -96,6 +96,41 @@ pub fn conjugate_gradient<T: Unknown>(
     tolerance: f64,
     max_iterations: usize,
 ) -> SolveReport {
+    solve(apply, Preconditioner::Jacobi(inverse_diagonal), b, x, tolerance, max_iterations)
+}
+
+/// Solves `A x = b` from the initial guess in `x` with a general symmetric positive definite
+/// preconditioner: `precondition(r, z)` writes `z = M^-1 r`. Unknowns with a zero row in
+/// `M^-1` keep their initial value, as with [`conjugate_gradient`].
+pub fn preconditioned_conjugate_gradient<T: Unknown>(
+    apply: impl Fn(&[T], &mut [T]) + Sync,
+    precondition: impl Fn(&[T], &mut [T]),
+    b: &[T],
+    x: &mut [T],
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveReport {
+    solve(apply, Preconditioner::General(&precondition), b, x, tolerance, max_iterations)
+}
+
+/// How `z = M^-1 r` is formed.
+enum Preconditioner<'a, T> {
+    /// A diagonal, applied inside the fused update pass.
+    Jacobi(&'a [T]),
+    /// Any SPD operator, applied after the update pass.
+    General(&'a dyn Fn(&[T], &mut [T])),
+}
+
+/// The CG iteration of both entry points: the same set-up, stopping rule and breakdown
+/// checks; only where `z` is formed differs.
+fn solve<T: Unknown>(
+    apply: impl Fn(&[T], &mut [T]) + Sync,
+    preconditioner: Preconditioner<'_, T>,
+    b: &[T],
+    x: &mut [T],
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveReport {
     let n = b.len();
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 || n == 0 {
@@ -111,8 +146,20 @@ pub fn conjugate_gradient<T: Unknown>(
     apply(x, &mut product);
     let mut residual: Vec<T> =
         b.par_iter().zip(&product).map(|(&bi, &ai)| bi.add_scaled(-1.0, ai)).collect();
-    let mut z: Vec<T> =
-        residual.par_iter().zip(inverse_diagonal).map(|(&r, &m)| r.component_mul(m)).collect();
+    let mut z: Vec<T> = match preconditioner {
+        Preconditioner::Jacobi(m) => {
+            residual.par_iter().zip(m).map(|(&r, &m)| r.component_mul(m)).collect()
+        }
+        Preconditioner::General(precondition) => {
+            let mut z = vec![T::zero(); n];
+            precondition(&residual, &mut z);
+            z
+        }
+    };
+    let jacobi = match preconditioner {
+        Preconditioner::Jacobi(m) => Some(m),
+        Preconditioner::General(_) => None,
+    };
     let mut direction = z.clone();
     let mut rz = dot(&residual, &z);
     let mut norm_r = dot(&residual, &residual).sqrt();
@@ -124,93 +171,43 @@ pub fn conjugate_gradient<T: Unknown>(
             break;
         }
         let alpha = rz / curvature;
-        // One pass for the updates of x, r and z and both reductions (r.z, r.r): the vector
-        // operations are memory-bound, and separate passes read the arrays five times.
-        // Chunked like `sum_over`, so the sums do not depend on the thread count.
-        let partial: Vec<(f64, f64)> = x
+        // One pass for the updates of x and r and the reduction r.r (with Jacobi also z and
+        // r.z): the vector operations are memory-bound, and separate passes read the arrays
+        // five times. Chunked like `sum_over`, so the sums do not depend on the thread count.
+        let updates = x
             .par_chunks_mut(CHUNK)
             .zip(residual.par_chunks_mut(CHUNK))
             .zip(z.par_chunks_mut(CHUNK))
             .zip(direction.par_chunks(CHUNK))
             .zip(product.par_chunks(CHUNK))
-            .zip(inverse_diagonal.par_chunks(CHUNK))
-            .map(|(((((x, r), z), d), q), m)| {
+            .enumerate();
+        let partial: Vec<(f64, f64)> = updates
+            .map(|(c, ((((x, r), z), d), q))| {
                 let (mut rz, mut rr) = (0.0, 0.0);
+                let diagonal = jacobi.map(|m| &m[c * CHUNK..]);
                 for k in 0..x.len() {
                     x[k] = x[k].add_scaled(alpha, d[k]);
                     r[k] = r[k].add_scaled(-alpha, q[k]);
-                    z[k] = r[k].component_mul(m[k]);
-                    rz += r[k].dot(&z[k]);
                     rr += r[k].dot(&r[k]);
+                    if let Some(m) = diagonal {
+                        z[k] = r[k].component_mul(m[k]);
+                        rz += r[k].dot(&z[k]);
+                    }
                 }
                 (rz, rr)
             })
             .collect();
-        let rz_next: f64 = partial.iter().map(|p| p.0).sum();
+        let rz_next = match preconditioner {
+            Preconditioner::Jacobi(_) => partial.iter().map(|p| p.0).sum(),
+            Preconditioner::General(precondition) => {
+                precondition(&residual, &mut z);
+                dot(&residual, &z)
+            }
+        };
         let beta = rz_next / rz;
         rz = rz_next;
         direction.par_iter_mut().zip(&z).for_each(|(d, &zi)| *d = zi.add_scaled(beta, *d));
         norm_r = partial.iter().map(|p| p.1).sum::<f64>().sqrt();
-        iterations += 1;
-        if !norm_r.is_finite() {
-            break;
-        }
-    }
-    let relative_residual = norm_r / norm_b;
-    SolveReport {
-        iterations,
-        relative_residual,
-        converged: relative_residual <= tolerance,
-        coarse_unknowns: 0,
-    }
-}
-
-/// Solves `A x = b` from the initial guess in `x` with a general symmetric positive definite
-/// preconditioner: `precondition(r, z)` writes `z = M^-1 r`. Unknowns with a zero row in
-/// `M^-1` keep their initial value, as with [`conjugate_gradient`].
-pub fn preconditioned_conjugate_gradient(
-    apply: impl Fn(&[f64], &mut [f64]) + Sync,
-    precondition: impl Fn(&[f64], &mut [f64]),
-    b: &[f64],
-    x: &mut [f64],
-    tolerance: f64,
-    max_iterations: usize,
-) -> SolveReport {
-    let n = b.len();
-    let norm_b = dot(b, b).sqrt();
-    if norm_b == 0.0 || n == 0 {
-        x.par_iter_mut().for_each(|v| *v = 0.0);
-        return SolveReport {
-            iterations: 0,
-            relative_residual: 0.0,
-            converged: true,
-            coarse_unknowns: 0,
-        };
-    }
-    let mut product = vec![0.0; n];
-    apply(x, &mut product);
-    let mut residual: Vec<f64> = b.par_iter().zip(&product).map(|(&bi, &ai)| bi - ai).collect();
-    let mut z = vec![0.0; n];
-    precondition(&residual, &mut z);
-    let mut direction = z.clone();
-    let mut rz = dot(&residual, &z);
-    let mut norm_r = dot(&residual, &residual).sqrt();
-    let mut iterations = 0;
-    while norm_r > tolerance * norm_b && iterations < max_iterations {
-        apply(&direction, &mut product);
-        let curvature = dot(&direction, &product);
-        if curvature.is_nan() || curvature <= 0.0 {
-            break;
-        }
-        let alpha = rz / curvature;
-        x.par_iter_mut().zip(&direction).for_each(|(xi, &d)| *xi += alpha * d);
-        residual.par_iter_mut().zip(&product).for_each(|(r, &q)| *r -= alpha * q);
-        precondition(&residual, &mut z);
-        let rz_next = dot(&residual, &z);
-        let beta = rz_next / rz;
-        rz = rz_next;
-        direction.par_iter_mut().zip(&z).for_each(|(d, &zi)| *d = zi + beta * *d);
-        norm_r = dot(&residual, &residual).sqrt();
         iterations += 1;
         if !norm_r.is_finite() {
             break;
