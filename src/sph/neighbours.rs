@@ -10,8 +10,10 @@
 //! [`NeighbourList`] stores, for each fluid particle, its fluid neighbours first and its wall
 //! neighbours after (so the linear solvers can loop over fluid pairs without branching), with
 //! the pair geometry computed once per step: `r_ij = x_i - x_j`, `W_ij`, `F_ij = W'/r` and the
-//! Shao-Lo Laplacian weight. The list is built in fixed-size chunks of particles in parallel
-//! and concatenated in order, so it is identical for any thread count.
+//! Shao-Lo Laplacian weight. The list is built in fixed-size chunks of particles in parallel,
+//! each writing into its own region of the arrays, so it is identical for any thread count.
+//! Within a chunk, consecutive particles of one cell share one gathered candidate set
+//! ([`Candidates`]).
 
 use super::Vector;
 use super::kernel::Wendland;
@@ -317,8 +319,12 @@ impl<const D: usize> CellGrid<D> {
 /// Per-pair geometry of every fluid particle's neighbourhood (compressed rows).
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList<const D: usize> {
-    /// Pairs of fluid particle `i` are `start[i]..start[i + 1]`.
+    /// Pairs of fluid particle `i` are `start[i]..end[i]` (the last entry of `start` is the
+    /// end of the last particle's pairs).
     pub start: Vec<usize>,
+    /// End of fluid particle `i`'s pairs; the parallel search leaves gaps between the
+    /// regions of its chunks, so this is not always `start[i + 1]`.
+    pub end: Vec<usize>,
     /// Its wall pairs begin at `wall_start[i]` (fluid pairs come first).
     pub wall_start: Vec<usize>,
     /// Neighbour index `j` (global particle index).
@@ -341,13 +347,108 @@ pub struct NeighbourList<const D: usize> {
     scratch: Vec<Chunk<D>>,
 }
 
-/// The pairs one parallel task found, before they are concatenated in particle order.
+/// What one parallel task of the search keeps between rebuilds.
 #[derive(Debug, Clone, Default)]
 struct Chunk<const D: usize> {
+    /// Per particle: (fluid pairs, all pairs).
     count: Vec<(usize, usize)>,
+    /// One per grid: the candidates of the cell the previous particle was in.
+    candidates: Vec<Candidates<D>>,
+    /// Pairs its region of the list holds.
+    capacity: usize,
+    /// Pairs it found in the last search.
+    found: usize,
+}
+
+/// The constants of the per-pair geometry.
+struct PairGeometry<'a, const D: usize> {
+    kernel: &'a Wendland<D>,
+    eps: f64,
+    calibration: f64,
+    particle_volume: f64,
+}
+
+/// One chunk's region of the list's arrays, filled from the front.
+struct Region<'a, const D: usize> {
+    index: &'a mut [u32],
+    offset: &'a mut [Vector<D>],
+    image: &'a mut [bool],
+    kernel: &'a mut [f64],
+    gradient: &'a mut [f64],
+    laplacian: &'a mut [f64],
+    /// Pairs found so far (may exceed the region, which then only counts).
+    used: usize,
+}
+
+impl<const D: usize> Region<'_, D> {
+    /// Appends the pair `(j, r_ij)` with `|r_ij|^2 = r2` and its kernel terms.
+    #[inline]
+    fn push(&mut self, pair: &PairGeometry<'_, D>, j: u32, r: Vector<D>, r2: f64, image: bool) {
+        let k = self.used;
+        self.used += 1;
+        if k >= self.index.len() {
+            return;
+        }
+        let distance = r2.sqrt();
+        let f = pair.kernel.gradient_factor(distance);
+        self.index[k] = j;
+        self.offset[k] = r;
+        self.image[k] = image;
+        self.kernel[k] = pair.kernel.value(distance);
+        self.gradient[k] = f;
+        self.laplacian[k] =
+            -2.0 * pair.particle_volume * f * r2 / (r2 + pair.eps) * pair.calibration;
+    }
+}
+
+/// The particles of the `3^D` cells around one cell, their coordinates gathered axis by axis.
+///
+/// Particles are stored in cell order, so consecutive particles mostly share a cell and
+/// with it the candidate set: gathered once, it is tested against each of them in a loop
+/// over contiguous coordinates that the compiler vectorises, instead of one gather of
+/// `x_j` per candidate and particle. The candidates and their order are those of
+/// [`CellGrid::for_each_candidate`], and `r^2` is summed in the same order as
+/// `Vector::norm_squared`, so the list is identical to the last bit.
+#[derive(Debug, Clone, Default)]
+struct Candidates<const D: usize> {
+    cell: Option<[isize; D]>,
     index: Vec<u32>,
-    offset: Vec<Vector<D>>,
-    image: Vec<bool>,
+    coordinates: Vec<Vec<f64>>,
+    distance2: Vec<f64>,
+}
+
+impl<const D: usize> Candidates<D> {
+    /// Makes this the candidate set of `x`'s cell in `grid`, gathering it only if the cell
+    /// changed since the last call.
+    fn gather(&mut self, grid: &CellGrid<D>, positions: &[Vector<D>], x: &Vector<D>) {
+        let cell = grid.cell_of(x);
+        if self.cell == Some(cell) {
+            return;
+        }
+        self.cell = Some(cell);
+        self.index.clear();
+        self.coordinates.resize_with(D, Vec::new);
+        self.coordinates.iter_mut().for_each(Vec::clear);
+        grid.for_each_candidate(x, |j| {
+            self.index.push(j as u32);
+            for (d, c) in self.coordinates.iter_mut().enumerate() {
+                c.push(positions[j][d]);
+            }
+        });
+    }
+
+    /// `|x - x_j|^2` for every candidate into `distance2`.
+    fn measure(&mut self, x: &Vector<D>) {
+        self.distance2.clear();
+        self.distance2.resize(self.index.len(), 0.0);
+        for (d, c) in self.coordinates.iter().enumerate() {
+            let xd = x[d];
+            for (r2, &cd) in self.distance2.iter_mut().zip(c) {
+                let delta = xd - cd;
+                *r2 += delta * delta;
+            }
+        }
+    }
 }
 
 /// Particles handled per parallel task when building lists; fixed so results do not
@@ -400,93 +501,125 @@ impl<const D: usize> NeighbourList<D> {
         let support = kernel.support();
         // Images closer than this to their particle are the particle sitting on the plane.
         let coincident2 = 1e-12 * support2;
+        let periodic = periodicity.axes.iter().any(Option::is_some);
+        let pair = PairGeometry { kernel, eps, calibration, particle_volume };
         self.scratch.resize_with(fluid_count.div_ceil(CHUNK), Chunk::default);
-        self.scratch.par_iter_mut().enumerate().for_each(|(c, chunk)| {
-            let range = c * CHUNK..((c + 1) * CHUNK).min(fluid_count);
-            chunk.count.clear();
-            chunk.index.clear();
-            chunk.offset.clear();
-            chunk.image.clear();
-            for i in range {
-                let xi = positions[i];
-                let before = chunk.index.len();
-                let mut fluid_pairs = 0;
-                for (g, grid) in grids.iter().enumerate() {
-                    grid.for_each_candidate(&xi, |j| {
-                        if j == i {
-                            return;
-                        }
-                        let r = periodicity.difference(&xi, &positions[j]);
-                        if r.norm_squared() < support2 {
-                            chunk.index.push(j as u32);
-                            chunk.offset.push(r);
-                            chunk.image.push(false);
-                        }
-                    });
-                    if g == 0 {
-                        if let Some(m) = periodicity.mirror
-                            && m.plane - xi[m.axis] < support
-                        {
-                            // The images of the fluid near the plane: the originals
-                            // around the reflection of x_i (self-image included).
-                            grid.for_each_candidate(&m.reflect(&xi), |j| {
-                                let r = periodicity.difference(&xi, &m.reflect(&positions[j]));
-                                let r2 = r.norm_squared();
-                                if r2 < support2 && r2 > coincident2 {
-                                    chunk.index.push(j as u32);
-                                    chunk.offset.push(r);
-                                    chunk.image.push(true);
+        // Each chunk writes its pairs straight into its own region of the arrays, sized from
+        // the pairs it found last step plus a margin; a chunk that outgrows its region only
+        // counts, and then the regions are resized and the search repeated (at the first
+        // build, and rarely after). Regions leave gaps between chunks, which no pair range
+        // covers: the list is the same, value for value, as a gap-free one.
+        loop {
+            let capacities: Vec<usize> = self.scratch.iter().map(|c| c.capacity).collect();
+            let total: usize = capacities.iter().sum();
+            self.index.resize(total, 0);
+            self.offset.resize(total, Vector::<D>::zeros());
+            self.image.resize(total, false);
+            self.kernel.resize(total, 0.0);
+            self.gradient.resize(total, 0.0);
+            self.laplacian.resize(total, 0.0);
+            let regions: Vec<Region<'_, D>> = split_lengths(&mut self.index, &capacities)
+                .into_iter()
+                .zip(split_lengths(&mut self.offset, &capacities))
+                .zip(split_lengths(&mut self.image, &capacities))
+                .zip(split_lengths(&mut self.kernel, &capacities))
+                .zip(split_lengths(&mut self.gradient, &capacities))
+                .zip(split_lengths(&mut self.laplacian, &capacities))
+                .map(|(((((index, offset), image), kernel), gradient), laplacian)| Region {
+                    index,
+                    offset,
+                    image,
+                    kernel,
+                    gradient,
+                    laplacian,
+                    used: 0,
+                })
+                .collect();
+            regions.into_par_iter().zip(self.scratch.par_iter_mut()).enumerate().for_each(
+                |(c, (mut region, chunk))| {
+                    let range = c * CHUNK..((c + 1) * CHUNK).min(fluid_count);
+                    chunk.count.clear();
+                    chunk.candidates.resize_with(grids.len(), Candidates::default);
+                    chunk.candidates.iter_mut().for_each(|c| c.cell = None);
+                    for i in range {
+                        let xi = positions[i];
+                        let before = region.used;
+                        let mut fluid_pairs = 0;
+                        for (g, grid) in grids.iter().enumerate() {
+                            if periodic {
+                                grid.for_each_candidate(&xi, |j| {
+                                    if j == i {
+                                        return;
+                                    }
+                                    let r = periodicity.difference(&xi, &positions[j]);
+                                    let r2 = r.norm_squared();
+                                    if r2 < support2 {
+                                        region.push(&pair, j as u32, r, r2, false);
+                                    }
+                                });
+                            } else {
+                                let candidates = &mut chunk.candidates[g];
+                                candidates.gather(grid, positions, &xi);
+                                candidates.measure(&xi);
+                                for (&j, &r2) in candidates.index.iter().zip(&candidates.distance2)
+                                {
+                                    if r2 < support2 && j as usize != i {
+                                        let r = xi - positions[j as usize];
+                                        region.push(&pair, j, r, r2, false);
+                                    }
                                 }
-                            });
+                            }
+                            if g == 0 {
+                                if let Some(m) = periodicity.mirror
+                                    && m.plane - xi[m.axis] < support
+                                {
+                                    // The images of the fluid near the plane: the originals
+                                    // around the reflection of x_i (self-image included).
+                                    grid.for_each_candidate(&m.reflect(&xi), |j| {
+                                        let r =
+                                            periodicity.difference(&xi, &m.reflect(&positions[j]));
+                                        let r2 = r.norm_squared();
+                                        if r2 < support2 && r2 > coincident2 {
+                                            region.push(&pair, j as u32, r, r2, true);
+                                        }
+                                    });
+                                }
+                                fluid_pairs = region.used - before;
+                            }
                         }
-                        fluid_pairs = chunk.index.len() - before;
+                        chunk.count.push((fluid_pairs, region.used - before));
                     }
-                }
-                chunk.count.push((fluid_pairs, chunk.index.len() - before));
+                    chunk.found = region.used;
+                },
+            );
+            if self.scratch.iter().all(|c| c.found <= c.capacity) {
+                break;
             }
-        });
+            for chunk in &mut self.scratch {
+                chunk.capacity = chunk.found + chunk.found / 8 + 8 * CHUNK;
+            }
+        }
         self.mirror = periodicity.mirror;
         self.start.clear();
         self.wall_start.clear();
+        self.end.clear();
+        let mut base = 0;
         let mut at = 0;
-        for chunk in &self.scratch {
+        for chunk in &mut self.scratch {
+            at = base;
             for &(fluid_pairs, all_pairs) in &chunk.count {
                 self.start.push(at);
                 self.wall_start.push(at + fluid_pairs);
                 at += all_pairs;
+                self.end.push(at);
+            }
+            base += chunk.capacity;
+            // Keep the margin for the next step unless the pairs fell by more than it.
+            if chunk.found + chunk.found / 4 + 8 * CHUNK < chunk.capacity {
+                chunk.capacity = chunk.found + chunk.found / 8 + 8 * CHUNK;
             }
         }
         self.start.push(at);
-        let pairs = at;
-        let lengths: Vec<usize> = self.scratch.iter().map(|c| c.index.len()).collect();
-        self.index.resize(pairs, 0);
-        self.offset.resize(pairs, Vector::<D>::zeros());
-        self.image.resize(pairs, false);
-        split_lengths(&mut self.index, &lengths)
-            .into_par_iter()
-            .zip(split_lengths(&mut self.offset, &lengths))
-            .zip(split_lengths(&mut self.image, &lengths))
-            .zip(&self.scratch)
-            .for_each(|(((index, offset), image), chunk)| {
-                index.copy_from_slice(&chunk.index);
-                offset.copy_from_slice(&chunk.offset);
-                image.copy_from_slice(&chunk.image);
-            });
-        self.kernel.resize(pairs, 0.0);
-        self.gradient.resize(pairs, 0.0);
-        self.laplacian.resize(pairs, 0.0);
-        self.kernel
-            .par_iter_mut()
-            .zip(self.gradient.par_iter_mut())
-            .zip(self.laplacian.par_iter_mut())
-            .zip(self.offset.par_iter())
-            .for_each(|(((w, f), a), r)| {
-                let r2 = r.norm_squared();
-                let distance = r2.sqrt();
-                *f = kernel.gradient_factor(distance);
-                *w = kernel.value(distance);
-                *a = -2.0 * particle_volume * *f * r2 / (r2 + eps) * calibration;
-            });
     }
 
     /// Number of fluid particles listed.
@@ -502,7 +635,7 @@ impl<const D: usize> NeighbourList<D> {
     /// Pair range of particle `i`.
     #[inline]
     pub fn pairs(&self, i: usize) -> std::ops::Range<usize> {
-        self.start[i]..self.start[i + 1]
+        self.start[i]..self.end[i]
     }
 
     /// Fluid-pair range of particle `i`.
@@ -514,13 +647,13 @@ impl<const D: usize> NeighbourList<D> {
     /// Wall-pair range of particle `i`.
     #[inline]
     pub fn wall_pairs(&self, i: usize) -> std::ops::Range<usize> {
-        self.wall_start[i]..self.start[i + 1]
+        self.wall_start[i]..self.end[i]
     }
 
     /// Bytes held by the list.
     pub fn memory_bytes(&self) -> usize {
         let pairs = self.index.len();
-        pairs * (4 + 8 * D + 8 * 3 + 1) + 16 * self.start.len()
+        pairs * (4 + 8 * D + 8 * 3 + 1) + 24 * self.start.len()
     }
 
     /// The velocity that fluid pair `k` presents, given its particle's velocity `v`: `v`
@@ -624,20 +757,33 @@ mod tests {
         let p = Periodicity::default();
         let mut list = NeighbourList::default();
         // A larger cloud first, so the reused buffers are longer than the second list needs.
-        for (n, seed) in [(1500, 3), (700, 11)] {
+        for (n, seed) in [(1500, 3), (700, 11), (3000, 7)] {
             let positions = scattered_3d(n, seed);
             let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
             list.rebuild(&positions, n, &[&grid], &kernel, 1e-3, &p);
             let fresh = NeighbourList::build(&positions, n, &[&grid], &kernel, 1e-3, &p);
-            assert_eq!(list.start, fresh.start);
-            assert_eq!(list.wall_start, fresh.wall_start);
-            assert_eq!(list.index, fresh.index);
-            assert_eq!(list.offset, fresh.offset);
-            assert_eq!(list.image, fresh.image);
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&list.kernel), bits(&fresh.kernel));
-            assert_eq!(bits(&list.gradient), bits(&fresh.gradient));
-            assert_eq!(bits(&list.laplacian), bits(&fresh.laplacian));
+            // The regions (and so the raw arrays' gaps) may differ; every particle's pairs
+            // must not, to the last bit.
+            let rows = |l: &NeighbourList<3>| {
+                (0..n)
+                    .map(|i| {
+                        let pairs: Vec<_> = l
+                            .pairs(i)
+                            .map(|k| {
+                                (
+                                    l.index[k],
+                                    l.offset[k].map(f64::to_bits),
+                                    l.image[k],
+                                    [l.kernel[k], l.gradient[k], l.laplacian[k]].map(f64::to_bits),
+                                )
+                            })
+                            .collect();
+                        (l.wall_start[i] - l.start[i], pairs)
+                    })
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(rows(&list), rows(&fresh));
+            assert_eq!(list.len(), n);
         }
     }
 
@@ -700,7 +846,7 @@ mod tests {
         }
         assert!(images_seen > 50, "the test must exercise images: {images_seen}");
         // A reflected velocity flips its normal component only.
-        let k = (0..list.index.len()).find(|&k| list.image[k]).unwrap();
+        let k = (0..list.len()).flat_map(|i| list.pairs(i)).find(|&k| list.image[k]).unwrap();
         let v = list.seen_velocity(k, &Vector::<2>::new(1.0, 2.0));
         assert_eq!(v, Vector::<2>::new(1.0, -2.0));
     }
