@@ -284,13 +284,7 @@ fn bingham_slumps() {
             .iter()
             .map(|f| {
                 let x = f * front;
-                let top = simulation
-                    .positions()
-                    .iter()
-                    .filter(|p| (p[0] - x).abs() < 0.01)
-                    .map(|p| p[1])
-                    .fold(0.0, f64::max)
-                    + spacing / 2.0;
+                let top = simulation.surface_height(0, 1, x, 0.01).unwrap_or(0.0);
                 format!("{:.3}", top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt())
             })
             .collect();

@@ -130,13 +130,7 @@ fn bingham_slump(eta: f64, end: f64, settle: f64) -> (f64, f64, Vec<f64>) {
         .iter()
         .map(|f| {
             let x = f * front;
-            let top = simulation
-                .positions()
-                .iter()
-                .filter(|p| (p[0] - x).abs() < 0.01)
-                .map(|p| p[1])
-                .fold(0.0, f64::max)
-                + spacing / 2.0;
+            let top = simulation.surface_height(0, 1, x, 0.01).unwrap_or(0.0);
             top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt()
         })
         .collect();

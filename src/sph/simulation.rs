@@ -922,6 +922,19 @@ impl<const D: usize> Simulation<D> {
         Ok(front + 0.5 * self.scene.spacing)
     }
 
+    /// Height of the fluid above the point `x` of axis `along`: the largest coordinate along
+    /// `up` of the fluid particles within `band` of `x` (measured along `along`), plus r0/2
+    /// (the top of the particle's volume); `None` where no particle is in the band. Used to
+    /// measure a slump's profile against the lubrication solution.
+    pub fn surface_height(&self, along: usize, up: usize, x: f64, band: f64) -> Option<f64> {
+        self.positions()
+            .iter()
+            .filter(|p| (p[along] - x).abs() < band)
+            .map(|p| p[up])
+            .reduce(f64::max)
+            .map(|top| top + 0.5 * self.scene.spacing)
+    }
+
     /// Wall pressures (Pa) by the kernel-averaged Adami extrapolation, for output.
     pub fn wall_pressures(&self) -> Result<Vec<f64>> {
         let support = self.kernel.support();
