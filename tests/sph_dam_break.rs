@@ -4,8 +4,10 @@
 use scc::sph::scene::{Fluid, cases};
 use scc::sph::{Params, Rheology, Simulation};
 
-fn martin_moyce() -> Vec<(f64, f64)> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/sph_data/martin_moyce_1952.csv");
+/// Martin & Moyce's (T, Z) series for the 2.25 in column (`martin_moyce_1952.csv`) or the
+/// 1.125 in one (`martin_moyce_1952_small.csv`).
+fn martin_moyce_series(file: &str) -> Vec<(f64, f64)> {
+    let path = format!("{}/tests/sph_data/{file}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).expect("Martin & Moyce data");
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('T'))
@@ -14,6 +16,10 @@ fn martin_moyce() -> Vec<(f64, f64)> {
             (it.next().unwrap(), it.next().unwrap())
         })
         .collect()
+}
+
+fn martin_moyce() -> Vec<(f64, f64)> {
+    martin_moyce_series("martin_moyce_1952.csv")
 }
 
 fn interpolate(data: &[(f64, f64)], t: f64) -> f64 {
@@ -78,6 +84,59 @@ fn water_surge_front_within_five_percent_of_martin_and_moyce() {
         let measured = interpolate(&data, t);
         assert!((z / measured - 1.0).abs() < 0.05, "T = {t}: Z = {z} vs {measured}");
     }
+}
+
+/// The largest `|Z_sim(T - delay) / Z - 1|` over the measured points with `T` in `window`.
+fn shifted_error(
+    simulated: &[(f64, f64)],
+    data: &[(f64, f64)],
+    delay: f64,
+    window: (f64, f64),
+) -> f64 {
+    data.iter()
+        .filter(|(t, _)| *t >= window.0 && *t <= window.1)
+        .map(|&(t, z)| (interpolate(simulated, t - delay) / z - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// What the lead over Martin & Moyce is: a time origin. Read as the time the experiment
+/// takes to reach each measured Z after the simulation does, the lead is a constant delay:
+/// at a/20, dT = +0.21..+0.24 at every measured point of the 2.25 in column from T = 0.83 to
+/// 5.09 (one outlier, +0.41 at T = 4.03), i.e. dt = 12 ms; a front that were too fast
+/// would gain on the experiment as it goes. So with one delay fitted over T in [0.8, 3.4]
+/// the simulated curve lies on the measured one within 2 % (this test: 0.70 % at dT = 0.228;
+/// a/40, sampled every 0.25 in T: 1.3 % at dT = 0.26). The fit can fail: the same curve with a
+/// front speed 10 % lower or higher fits no better than 2.8-4.8 %, and the Ritter front
+/// 1 + 2T no better than 50 %. The fitted delay then carries over to the other column
+/// (a = 1.125 in, a different time scale): within 5 % over the same window (measured 4.4 %).
+/// A release delay of about 0.2 in T is what the experiment's diaphragm removal and the
+/// transient before the column falls freely may account for; the simulation lets go at
+/// t = 0 exactly, so the 5 % criterion with the experiment's t = 0 taken literally is not met
+/// (the ignored test above).
+#[test]
+fn water_surge_follows_martin_and_moyce_up_to_a_release_delay() {
+    let times: Vec<f64> = (0..=36).map(|k| 0.1 * k as f64).collect();
+    let (mut simulated, _) = water_surge(20, &times[1..]);
+    simulated.insert(0, (0.0, 1.0));
+    let large = martin_moyce();
+    let small = martin_moyce_series("martin_moyce_1952_small.csv");
+    let window = (0.8, 3.4);
+    let (delay, error) = (0..=600)
+        .map(|k| 0.001 * k as f64)
+        .map(|delay| (delay, shifted_error(&simulated, &large, delay, window)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let other = shifted_error(&simulated, &small, delay, window);
+    println!(
+        "no delay: {:.1} % off; fitted delay dT = {delay:.3}: {:.2} % off the 2.25 in column, \
+         {:.2} % off the 1.125 in column",
+        100.0 * shifted_error(&simulated, &large, 0.0, window),
+        100.0 * error,
+        100.0 * other
+    );
+    assert!((0.1..=0.35).contains(&delay), "fitted delay {delay}");
+    assert!(error < 0.02, "shape off by {error} even with the fitted delay");
+    assert!(other < 0.05, "the 1.125 in column off by {other} with the fitted delay");
 }
 
 /// Huppert (1982), 2D: x_N = 1.411 (rho g A^3 t / (3 mu))^(1/5) for a viscous current of
