@@ -197,13 +197,18 @@ fn reference_sweep(simulated: f64) {
 fn front_convergence() {
     let a: f64 = 0.1;
     let scale = (2.0 * 9.81 / a).sqrt();
-    println!("| a / r0 | particles | Z(T=2) | Z(T=3) | wall s |");
-    println!("|---|---|---|---|---|");
-    // SCC_FRONT_LAYERS=10,20,40,80 adds finer columns (a/80 takes ~10 min on 2 cores).
+    println!(
+        "| a / r0 | particles | Z(T=2) | Z(T=3) | mean Z over T = 1-5 | increment | observed order | wall s |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    // SCC_FRONT_LAYERS=10,20,40,80 adds finer columns (a/80 takes ~1 min on 2 cores).
     let layers: Vec<usize> = std::env::var("SCC_FRONT_LAYERS")
         .ok()
         .map(|v| v.split(',').filter_map(|l| l.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![10, 20, 40]);
+    // The front averaged over T = 1-5, sampled every 0.25 as the convergence test does: a
+    // single sample jumps by a particle between resolutions.
+    let mut means: Vec<f64> = Vec::new();
     for layers in layers {
         let spacing = a / layers as f64;
         let scene =
@@ -211,13 +216,35 @@ fn front_convergence() {
                 .unwrap();
         let mut simulation = Simulation::new(scene, Params::default()).unwrap();
         let clock = Instant::now();
-        simulation.advance_to(2.0 / scale, |_| {}).unwrap();
-        let z2 = simulation.front_position(0).unwrap() / a;
-        simulation.advance_to(3.0 / scale, |_| {}).unwrap();
-        let z3 = simulation.front_position(0).unwrap() / a;
+        let (mut z2, mut z3, mut sum) = (0.0, 0.0, 0.0);
+        let samples: Vec<f64> = (4..=20).map(|k| 0.25 * k as f64).collect();
+        for &t in &samples {
+            simulation.advance_to(t / scale, |_| {}).unwrap();
+            let z = simulation.front_position(0).unwrap() / a;
+            sum += z;
+            if t == 2.0 {
+                z2 = z;
+            }
+            if t == 3.0 {
+                z3 = z;
+            }
+        }
+        let mean = sum / samples.len() as f64;
+        let increment = means.last().map(|m| mean - m);
+        let order = match (means.len() >= 2, increment) {
+            (true, Some(now)) => {
+                Some(((means[means.len() - 1] - means[means.len() - 2]) / now).log2())
+            }
+            _ => None,
+        };
+        means.push(mean);
+        let show =
+            |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
         println!(
-            "| {layers} | {} | {z2:.3} | {z3:.3} | {:.1} |",
+            "| {layers} | {} | {z2:.3} | {z3:.3} | {mean:.4} | {} | {} | {:.1} |",
             simulation.fluid_count(),
+            show(increment, 4),
+            show(order, 2),
             clock.elapsed().as_secs_f64()
         );
     }

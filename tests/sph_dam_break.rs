@@ -139,6 +139,36 @@ fn water_surge_follows_martin_and_moyce_up_to_a_release_delay() {
     assert!(other < 0.05, "the 1.125 in column off by {other} with the fitted delay");
 }
 
+/// Convergence with the spacing: the surge front averaged over T in [1, 5] (sampled every
+/// 0.25; a single sample jumps by a particle from one resolution to the next) at a/10, a/20
+/// and a/40. Measured: 3.962 / 4.142 / 4.195, increments 0.181 and 0.053, observed order
+/// 1.77, Richardson extrapolation 4.217 (a/20 1.8 % and a/40 0.5 % short of it); the same
+/// columns sampled from T = 0.25 on (other step landings) gave 3.897 / 4.104 / 4.199 and
+/// a/80 4.232, order 1.12 then 1.55. Asserted: the mean rises with resolution, its
+/// increments shrink at an observed order between 0.5 and 3, and the a/40 mean is within 3 %
+/// of the Richardson extrapolation from the three.
+#[test]
+fn water_surge_front_converges_with_the_spacing() {
+    let times: Vec<f64> = (4..=20).map(|k| 0.25 * k as f64).collect();
+    let means: Vec<f64> = [10, 20, 40]
+        .iter()
+        .map(|&layers| {
+            let (samples, _) = water_surge(layers, &times);
+            samples.iter().map(|s| s.1).sum::<f64>() / samples.len() as f64
+        })
+        .collect();
+    let (first, second) = (means[1] - means[0], means[2] - means[1]);
+    let order = (first / second).log2();
+    let extrapolated = means[2] + second / (2f64.powf(order) - 1.0);
+    println!(
+        "mean Z over T = 1-5 at a/10, a/20, a/40: {means:.4?}; increments {first:.4} {second:.4}, \
+         observed order {order:.2}, extrapolated {extrapolated:.4}"
+    );
+    assert!(first > 0.0 && second > 0.0, "means {means:?}");
+    assert!((0.5..3.0).contains(&order), "observed order {order}");
+    assert!((means[2] / extrapolated - 1.0).abs() < 0.03, "a/40 {} vs {extrapolated}", means[2]);
+}
+
 /// Huppert (1982), 2D: x_N = 1.411 (rho g A^3 t / (3 mu))^(1/5) for a viscous current of
 /// area A released against a wall, once inertia and the initial shape are forgotten.
 /// Cross-check of the window: the 1D lubrication equation `h_t = (rho g / 3 mu)(h^3 h_x)_x`
