@@ -323,6 +323,26 @@ fn bingham_slumps() {
     }
 }
 
+/// The default (the two-level preconditioner, `sph::coarse`, aggregates of 4 r0, about 900
+/// of them here), side by side with Jacobi alone and with the pressure tolerance the sweep
+/// shows to give the same front.
+fn reference_settings(simulated: f64) {
+    let default = reference_scene(simulated, "default parameters", Params::default(), true);
+    let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
+    let loose = reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
+    let jacobi = Params { pressure_coarse_cells: 0.0, ..Params::default() };
+    let jacobi = reference_scene(simulated, "Jacobi preconditioner only", jacobi, true);
+    for (label, run) in [("default", &default), ("tolerance 1e-4", &loose)] {
+        println!(
+            "{label}: {:.2}x the wall time of Jacobi, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
+            run.wall / jacobi.wall,
+            1e3 * (run.front - jacobi.front),
+            run.volume_error,
+            jacobi.volume_error
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let table = !args.iter().any(|a| a == "no-table");
@@ -350,22 +370,19 @@ fn main() {
         // SCC_REFERENCE_TIME=0.2 for a quick look; the comparison is per simulated second.
         let simulated =
             std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
-        // The default: the two-level preconditioner (sph::coarse, aggregates of 4 r0, about
-        // 900 of them here), side by side with Jacobi alone and with the pressure tolerance
-        // the sweep shows to give the same front.
-        let default = reference_scene(simulated, "default parameters", Params::default(), true);
-        let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
-        let loose = reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
-        let jacobi = Params { pressure_coarse_cells: 0.0, ..Params::default() };
-        let jacobi = reference_scene(simulated, "Jacobi preconditioner only", jacobi, true);
-        for (label, run) in [("default", &default), ("tolerance 1e-4", &loose)] {
-            println!(
-                "{label}: {:.2}x the wall time of Jacobi, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
-                run.wall / jacobi.wall,
-                1e3 * (run.front - jacobi.front),
-                run.volume_error,
-                jacobi.volume_error
-            );
+        // SCC_REFERENCE_RATIOS=1.0,1.3 runs the default parameters at these h/r0 instead (the
+        // support-radius table of docs/BENCHMARKS.md; DFSPH's support is 2 r0, h/r0 = 1).
+        if let Ok(ratios) = std::env::var("SCC_REFERENCE_RATIOS") {
+            for ratio in ratios.split(',').filter_map(|r| r.trim().parse::<f64>().ok()) {
+                let params = Params { smoothing_ratio: ratio, ..Params::default() };
+                let run = reference_scene(simulated, &format!("h/r0 = {ratio}"), params, true);
+                println!(
+                    "h/r0 = {ratio}: {} steps, {:.1} wall s, front {:.4} m, volume error {:.2e}",
+                    run.steps, run.wall, run.front, run.volume_error
+                );
+            }
+        } else {
+            reference_settings(simulated);
         }
     }
     if args.iter().any(|a| a == "bingham") {

@@ -455,6 +455,12 @@ impl<const D: usize> Candidates<D> {
 /// depend on the thread count.
 const CHUNK: usize = 512;
 
+/// A chunk's region for `found` pairs: 3 % and one pair per particle to spare, so that the
+/// slow growth of a neighbourhood from step to step seldom forces a second search.
+fn with_margin(found: usize) -> usize {
+    found + found / 32 + CHUNK
+}
+
 /// Splits `data` into consecutive mutable pieces of the given lengths.
 fn split_lengths<'a, T>(mut data: &'a mut [T], lengths: &[usize]) -> Vec<&'a mut [T]> {
     let mut pieces = Vec::with_capacity(lengths.len());
@@ -596,7 +602,7 @@ impl<const D: usize> NeighbourList<D> {
                 break;
             }
             for chunk in &mut self.scratch {
-                chunk.capacity = chunk.found + chunk.found / 8 + 8 * CHUNK;
+                chunk.capacity = with_margin(chunk.found);
             }
         }
         self.mirror = periodicity.mirror;
@@ -614,9 +620,9 @@ impl<const D: usize> NeighbourList<D> {
                 self.end.push(at);
             }
             base += chunk.capacity;
-            // Keep the margin for the next step unless the pairs fell by more than it.
-            if chunk.found + chunk.found / 4 + 8 * CHUNK < chunk.capacity {
-                chunk.capacity = chunk.found + chunk.found / 8 + 8 * CHUNK;
+            // Keep the region unless the pairs fell well below it.
+            if with_margin(with_margin(chunk.found)) < chunk.capacity {
+                chunk.capacity = with_margin(chunk.found);
             }
         }
         self.start.push(at);
