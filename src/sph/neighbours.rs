@@ -319,8 +319,7 @@ impl<const D: usize> CellGrid<D> {
 /// Per-pair geometry of every fluid particle's neighbourhood (compressed rows).
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList<const D: usize> {
-    /// Pairs of fluid particle `i` are `start[i]..end[i]` (the last entry of `start` is the
-    /// end of the last particle's pairs).
+    /// Pairs of fluid particle `i` are `start[i]..end[i]`.
     pub start: Vec<usize>,
     /// End of fluid particle `i`'s pairs; the parallel search leaves gaps between the
     /// regions of its chunks, so this is not always `start[i + 1]`.
@@ -610,9 +609,8 @@ impl<const D: usize> NeighbourList<D> {
         self.wall_start.clear();
         self.end.clear();
         let mut base = 0;
-        let mut at = 0;
         for chunk in &mut self.scratch {
-            at = base;
+            let mut at = base;
             for &(fluid_pairs, all_pairs) in &chunk.count {
                 self.start.push(at);
                 self.wall_start.push(at + fluid_pairs);
@@ -625,7 +623,6 @@ impl<const D: usize> NeighbourList<D> {
                 chunk.capacity = with_margin(chunk.found);
             }
         }
-        self.start.push(at);
     }
 
     /// Number of fluid particles listed.
