@@ -5,6 +5,7 @@
 //! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
 //! its time step and pressure tolerance against the front error, `-- huppert` the viscous
 //! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity;
+//! `-- free-flight` runs the reference scene with and without the free-flight step limit.
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -343,6 +344,34 @@ fn reference_settings(simulated: f64) {
     }
 }
 
+/// The free-flight step limit (`Params::free_flight_step`) against the CFL condition on
+/// every particle, side by side on the reference scene.
+fn free_flight(simulated: f64) {
+    // SCC_FREE_FLIGHT_FIRST=1 swaps the order (the second run of a pair tends to be slower).
+    let first = std::env::var("SCC_FREE_FLIGHT_FIRST").is_ok();
+    let all = || {
+        let params = Params { free_flight_step: false, ..Params::default() };
+        reference_scene(simulated, "CFL on every particle", params, true)
+    };
+    let free =
+        || reference_scene(simulated, "free-flight limit (default)", Params::default(), true);
+    let (all, free) = if first {
+        let free = free();
+        (all(), free)
+    } else {
+        (all(), free())
+    };
+    println!(
+        "free-flight limit: {} against {} steps, {:.2}x the wall time, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
+        free.steps,
+        all.steps,
+        free.wall / all.wall,
+        1e3 * (free.front - all.front),
+        free.volume_error,
+        all.volume_error
+    );
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let table = !args.iter().any(|a| a == "no-table");
@@ -384,6 +413,11 @@ fn main() {
         } else {
             reference_settings(simulated);
         }
+    }
+    if args.iter().any(|a| a == "free-flight") {
+        let simulated =
+            std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
+        free_flight(simulated);
     }
     if args.iter().any(|a| a == "bingham") {
         bingham_slumps();

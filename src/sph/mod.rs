@@ -118,6 +118,14 @@ pub struct Params<const D: usize> {
     /// `-grad p_n / rho`, which the projection then takes back out. Default true; false is
     /// the thesis's non-incremental scheme (§3.8), kept for comparison.
     pub incremental_pressure: bool,
+    /// A water-like fluid particle (viscous number below 1e-3 at its CFL step) with no
+    /// neighbour within the support, or with only the particles of one flat wall, is in
+    /// free flight: its speed along the wall is limited by how far it may fly without landing
+    /// closer than r0 to another particle, not by the CFL condition ([`timestep`]). Default
+    /// true: 0.89-0.94x the steps of the DFSPH reference scene at an unchanged front, and
+    /// the L-box (yield-stress) outputs bit-identical (docs/BENCHMARKS.md); false applies the
+    /// CFL condition to every particle.
+    pub free_flight_step: bool,
     /// An open container the fluid may splash out of: a fluid particle outside its footprint
     /// and above its wall tops is removed and counted ([`Simulation::escaped`]). A particle
     /// that leaves the domain otherwise, or at all when `None` (the default), is an error:
@@ -154,6 +162,7 @@ impl<const D: usize> Default for Params<D> {
             pressure_coarse_cells: 4.0,
             pressure_coarse_min_aggregates: 100,
             incremental_pressure: true,
+            free_flight_step: true,
             escape: None,
         }
     }

@@ -400,6 +400,57 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
+    /// The fastest interacting and free-flying fluid particles ([`timestep::Speeds`]).
+    ///
+    /// Free flight: no neighbour within the support. A particle whose only neighbours are
+    /// the particles of one flat wall (every normal the same) also flies freely along it:
+    /// the wall's kernel sums do not change as it slides, so the CFL condition applies to its
+    /// speed across the wall only, and its speed along it to the free-flight distance. This
+    /// is the spray that skates up a wall after a corner jet (docs/BENCHMARKS.md).
+    fn step_speeds(&self, list: &NeighbourList<D>) -> (f64, f64) {
+        if !self.params.free_flight_step {
+            let max = self.velocities.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
+            return (max, 0.0);
+        }
+        // Only a water-like particle qualifies: its viscous number at its own CFL step,
+        // `mu dt / (rho r0^2)`, below 1e-3. A viscous or yield-stress particle alone on a
+        // floor (the tip of an L-box flow) is braked by the wall, and that braking needs the
+        // CFL step: with it, the 3D L-box's t400 at 16.7 mm moved by 4 % (docs/BENCHMARKS.md).
+        let spacing = self.scene.spacing;
+        let rho_r0 = self.scene.fluid.density * spacing;
+        let cfl = self.params.cfl;
+        let inviscid = |i: usize, speed: f64| self.viscosity[i] * cfl < 1e-3 * rho_r0 * speed;
+        let first = self.fluid_count;
+        let body_velocity: Vec<Vector<D>> =
+            self.scene.bodies.iter().map(|b| b.motion.velocity(self.time)).collect();
+        self.velocities
+            .par_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let speed = v.norm();
+                if !list.fluid_pairs(i).is_empty() || !inviscid(i, speed) {
+                    return (speed, 0.0);
+                }
+                let walls = list.wall_pairs(i);
+                let Some(&w0) = list.index.get(walls.start).filter(|_| !walls.is_empty()) else {
+                    return (0.0, speed);
+                };
+                let w0 = w0 as usize - first;
+                let (normal, body) = (self.wall_normal[w0], self.wall_body[w0]);
+                let flat = list.index[walls].iter().all(|&j| {
+                    let w = j as usize - first;
+                    self.wall_body[w] == body && self.wall_normal[w].dot(&normal) > 1.0 - 1e-9
+                });
+                if flat {
+                    let across = (v - body_velocity[body as usize]).dot(&normal).abs();
+                    (across, speed)
+                } else {
+                    (speed, 0.0)
+                }
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
+    }
+
     /// Advances one step of at most `max_dt` seconds.
     fn step_limited(&mut self, max_dt: f64) -> Result<StepInfo> {
         let start = Instant::now();
@@ -440,7 +491,8 @@ impl<const D: usize> Simulation<D> {
         timings.neighbours = start.elapsed().as_secs_f64();
 
         // Time step.
-        let max_fluid_speed = self.velocities.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
+        let (interacting_speed, free_speed) = self.step_speeds(&list);
+        let max_fluid_speed = interacting_speed.max(free_speed);
         let max_wall_speed = self
             .scene
             .bodies
@@ -454,11 +506,16 @@ impl<const D: usize> Simulation<D> {
             force_number: self.params.force_number,
             max_dt: self.params.max_dt,
         };
+        let speeds = timestep::Speeds {
+            interacting: interacting_speed.max(max_wall_speed),
+            free: free_speed,
+        };
         let mut dt = timestep::choose(
             &limits,
             self.scene.spacing,
             self.kernel.h,
-            max_fluid_speed.max(max_wall_speed),
+            self.kernel.support(),
+            speeds,
             self.params.gravity.norm(),
         );
         // Land on the requested end time by splitting the remainder evenly, never with a
