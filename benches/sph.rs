@@ -347,14 +347,19 @@ fn reference_settings(simulated: f64) {
 /// The free-flight step limit (`Params::free_flight_step`) against the CFL condition on
 /// every particle, side by side on the reference scene.
 fn free_flight(simulated: f64) {
-    // SCC_FREE_FLIGHT_FIRST=1 swaps the order (the second run of a pair tends to be slower).
+    // SCC_FREE_FLIGHT_FIRST=1 swaps the order (the second run of a pair tends to be slower);
+    // SCC_FREE_FLIGHT_RATIO=1.0 runs both at that h/r0.
     let first = std::env::var("SCC_FREE_FLIGHT_FIRST").is_ok();
+    let smoothing_ratio = std::env::var("SCC_FREE_FLIGHT_RATIO")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(Params::<3>::default().smoothing_ratio);
+    let base = Params { smoothing_ratio, ..Params::default() };
     let all = || {
-        let params = Params { free_flight_step: false, ..Params::default() };
+        let params = Params { free_flight_step: false, ..base };
         reference_scene(simulated, "CFL on every particle", params, true)
     };
-    let free =
-        || reference_scene(simulated, "free-flight limit (default)", Params::default(), true);
+    let free = || reference_scene(simulated, "free-flight limit (default)", base, true);
     let (all, free) = if first {
         let free = free();
         (all(), free)

@@ -122,9 +122,9 @@ pub struct Params<const D: usize> {
     /// neighbour within the support, or with only the particles of one flat wall, is in
     /// free flight: its speed along the wall is limited by how far it may fly without landing
     /// closer than r0 to another particle, not by the CFL condition ([`timestep`]). Default
-    /// true: 0.89-0.94x the steps of the DFSPH reference scene at an unchanged front, and
-    /// the L-box (yield-stress) outputs bit-identical (docs/BENCHMARKS.md); false applies the
-    /// CFL condition to every particle.
+    /// true: 0.89-0.94x the steps of the DFSPH reference scene (0.77x at h/r0 = 1.0) at an
+    /// unchanged front, and the L-box (yield-stress) outputs bit-identical
+    /// (docs/BENCHMARKS.md); false applies the CFL condition to every particle.
     pub free_flight_step: bool,
     /// An open container the fluid may splash out of: a fluid particle outside its footprint
     /// and above its wall tops is removed and counted ([`Simulation::escaped`]). A particle
