@@ -415,7 +415,8 @@ impl<const D: usize> Simulation<D> {
         // Only a water-like particle qualifies: its viscous number at its own CFL step,
         // `mu dt / (rho r0^2)`, below 1e-3. A viscous or yield-stress particle alone on a
         // floor (the tip of an L-box flow) is braked by the wall, and that braking needs the
-        // CFL step: with it, the 3D L-box's t400 at 16.7 mm moved by 4 % (docs/BENCHMARKS.md).
+        // CFL step: without this restriction the 3D L-box's t400 at 16.7 mm moved by 4 %
+        // (docs/BENCHMARKS.md).
         let spacing = self.scene.spacing;
         let rho_r0 = self.scene.fluid.density * spacing;
         let cfl = self.params.cfl;
@@ -432,10 +433,10 @@ impl<const D: usize> Simulation<D> {
                     return (speed, 0.0);
                 }
                 let walls = list.wall_pairs(i);
-                let Some(&w0) = list.index.get(walls.start).filter(|_| !walls.is_empty()) else {
+                if walls.is_empty() {
                     return (0.0, speed);
-                };
-                let w0 = w0 as usize - first;
+                }
+                let w0 = list.index[walls.start] as usize - first;
                 let (normal, body) = (self.wall_normal[w0], self.wall_body[w0]);
                 let flat = list.index[walls].iter().all(|&j| {
                     let w = j as usize - first;
