@@ -377,6 +377,12 @@ fn free_flight(simulated: f64) {
     );
 }
 
+/// Simulated seconds of the reference scene: `SCC_REFERENCE_TIME=0.2` for a quick look; the
+/// comparison with DFSPH is per simulated second, so 1 by default.
+fn reference_time() -> f64 {
+    std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let table = !args.iter().any(|a| a == "no-table");
@@ -401,9 +407,7 @@ fn main() {
         front_convergence();
     }
     if args.iter().any(|a| a == "reference") {
-        // SCC_REFERENCE_TIME=0.2 for a quick look; the comparison is per simulated second.
-        let simulated =
-            std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
+        let simulated = reference_time();
         // SCC_REFERENCE_RATIOS=1.0,1.3 runs the default parameters at these h/r0 instead (the
         // support-radius table of docs/BENCHMARKS.md; DFSPH's support is 2 r0, h/r0 = 1).
         if let Ok(ratios) = std::env::var("SCC_REFERENCE_RATIOS") {
@@ -420,9 +424,7 @@ fn main() {
         }
     }
     if args.iter().any(|a| a == "free-flight") {
-        let simulated =
-            std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0);
-        free_flight(simulated);
+        free_flight(reference_time());
     }
     if args.iter().any(|a| a == "bingham") {
         bingham_slumps();

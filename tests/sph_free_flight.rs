@@ -63,7 +63,7 @@ fn water_skating_on_a_floor_steps_by_its_speed_across_it_a_viscous_particle_does
     assert!((x[0] - (0.5 + 8.0 * water_dt)).abs() < 1e-3 * R0, "{x:?}");
     assert!(x[1] > 0.25 * R0 && x[1] < 0.75 * R0, "{x:?}");
 
-    // A 10 Pa s fluid: mu dt / (rho r0^2) = 0.03 at the CFL step, braked by the floor, so
+    // A 10 Pa s fluid: mu dt / (rho r0^2) = 0.022 at the CFL step, braked by the floor, so
     // the CFL condition applies.
     let honey = Fluid { density: 1400.0, rheology: Rheology::Newtonian { viscosity: 10.0 } };
     let (viscous_dt, _) = first_step(skate(honey), true);

@@ -42,9 +42,12 @@ pub struct Limits {
 /// The fastest particles of a step (m/s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Speeds {
-    /// Of particles with at least one neighbour within the support, and of moving walls.
+    /// Of particles with a fluid neighbour within the support or on a wall that is not
+    /// flat, of every particle that is not water-like, of moving walls, and, across the
+    /// wall, of a particle alone on one flat wall.
     pub interacting: f64,
-    /// Of fluid particles with none (free flight).
+    /// Of water-like fluid particles in free flight: no neighbour within the support, or
+    /// only the particles of one flat wall.
     pub free: f64,
 }
 
