@@ -4,7 +4,9 @@
 //! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
 //! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
 //! its time step and pressure tolerance against the front error, `-- huppert` the viscous
-//! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity;
+//! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity
+//! (`SCC_BINGHAM_SPACINGS`, `SCC_BINGHAM_ETAS`, `SCC_BINGHAM_PROFILE` for the surface that
+//! `tools/lubrication.py --profile` compares with the 1D equation);
 //! `-- free-flight` runs the reference scene with and without the free-flight step limit.
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
@@ -292,35 +294,102 @@ fn huppert_convergence() {
 /// r0 = 5 mm) over the plastic viscosity: the front and the heights (top particle + r0/2)
 /// over the lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))` at 0.15 / 0.3 / 0.5 /
 /// 0.7 / 0.85 x_f, run straight to the end time (docs/SPH.md, Known limitations).
+/// `SCC_BINGHAM_SPACINGS` (mm, e.g. `5,2.5`) and `SCC_BINGHAM_ETAS` (`eta:end` pairs, e.g.
+/// `1.5:16`) choose the runs; `SCC_BINGHAM_BAND` (in r0, default 2, the test's 10 mm at 5 mm)
+/// the half-width of the band whose top particle is the height.
 fn bingham_slumps() {
-    let (rho, tau, spacing) = (1000.0, 17.0, 0.005);
+    let (rho, tau) = (1000.0, 17.0);
+    let spacings: Vec<f64> = std::env::var("SCC_BINGHAM_SPACINGS")
+        .ok()
+        .map(|s| {
+            s.split(',').filter_map(|v| v.trim().parse::<f64>().ok()).map(|mm| 1e-3 * mm).collect()
+        })
+        .unwrap_or_else(|| vec![0.005]);
+    let runs: Vec<(f64, f64)> = std::env::var("SCC_BINGHAM_ETAS")
+        .ok()
+        .map(|s| {
+            s.split(',')
+                .filter_map(|pair| {
+                    let (eta, end) = pair.split_once(':')?;
+                    Some((eta.trim().parse().ok()?, end.trim().parse().ok()?))
+                })
+                .collect()
+        })
+        .unwrap_or_else(|| vec![(1.0, 3.0), (1.5, 16.0), (2.0, 16.0), (5.0, 8.0)]);
+    let band_r0: f64 =
+        std::env::var("SCC_BINGHAM_BAND").ok().and_then(|b| b.parse().ok()).unwrap_or(2.0);
+    let fractions = [0.15, 0.3, 0.5, 0.7, 0.85];
     println!(
-        "| eta (Pa s) | end (s) | front (m) | front 1 s before | heights / lubrication | wall s |"
+        "| r0 (mm) | eta (Pa s) | end (s) | front (m) | front 1 s before | heights / lubrication at \
+         0.15 / 0.3 / 0.5 / 0.7 / 0.85 x_f | the same against the band's highest lubrication \
+         height | wall s |"
     );
-    println!("|---|---|---|---|---|---|");
-    for (eta, end) in [(1.0, 3.0), (1.5, 16.0), (2.0, 16.0), (5.0, 8.0)] {
-        let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
-        let fluid = Fluid { density: rho, rheology };
-        let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
-        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
-        let clock = Instant::now();
-        simulation.advance_to(end - 1.0, |_| {}).unwrap();
-        let earlier = simulation.front_position(0).unwrap();
-        simulation.advance_to(end, |_| {}).unwrap();
-        let front = simulation.front_position(0).unwrap();
-        let heights: Vec<String> = [0.15, 0.3, 0.5, 0.7, 0.85]
-            .iter()
-            .map(|f| {
-                let x = f * front;
-                let top = simulation.surface_height(0, 1, x, 0.01).unwrap_or(0.0);
-                format!("{:.3}", top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt())
-            })
-            .collect();
-        println!(
-            "| {eta} | {end} | {front:.4} | {earlier:.4} | {} | {:.1} |",
-            heights.join(" / "),
-            clock.elapsed().as_secs_f64()
-        );
+    println!("|---|---|---|---|---|---|---|---|");
+    let lubrication = |front: f64, x: f64| (2.0 * tau * (front - x).max(0.0) / (rho * 9.81)).sqrt();
+    for &spacing in &spacings {
+        for &(eta, end) in &runs {
+            let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
+            let fluid = Fluid { density: rho, rheology };
+            let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
+            let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+            let clock = Instant::now();
+            simulation.advance_to(end - 1.0, |_| {}).unwrap();
+            let earlier = simulation.front_position(0).unwrap();
+            simulation.advance_to(end, |_| {}).unwrap();
+            let front = simulation.front_position(0).unwrap();
+            let band = band_r0 * spacing;
+            let tops: Vec<f64> = fractions
+                .iter()
+                .map(|f| simulation.surface_height(0, 1, f * front, band).unwrap_or(0.0))
+                .collect();
+            // The top particle of a band is the highest point of the band: against a falling
+            // profile that is the profile at the band's upstream edge, not at its centre.
+            let centre: Vec<String> = fractions
+                .iter()
+                .zip(&tops)
+                .map(|(f, top)| format!("{:.3}", top / lubrication(front, f * front)))
+                .collect();
+            let edge: Vec<String> = fractions
+                .iter()
+                .zip(&tops)
+                .map(|(f, top)| format!("{:.3}", top / lubrication(front, f * front - band)))
+                .collect();
+            if let Ok(path) = std::env::var("SCC_BINGHAM_PROFILE") {
+                // The top of the fluid (top particle + r0/2) in bins one r0 wide, for
+                // `tools/lubrication.py --profile` to compare with the 1D equation.
+                let bins = (0.5 / spacing) as usize;
+                let mut top = vec![f64::NAN; bins];
+                for p in simulation.positions() {
+                    let b = (p[0] / spacing).floor() as usize;
+                    if b < bins && (top[b].is_nan() || top[b] < p[1]) {
+                        top[b] = p[1];
+                    }
+                }
+                let rows: Vec<String> = top
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, t)| t.is_finite())
+                    .map(|(b, t)| {
+                        format!(
+                            "{},{},{}",
+                            b as f64 * spacing,
+                            (b + 1) as f64 * spacing,
+                            t + 0.5 * spacing
+                        )
+                    })
+                    .collect();
+                let file = format!("{path}-{}mm-eta{eta}.csv", 1e3 * spacing);
+                std::fs::write(&file, format!("x_low,x_high,top\n{}\n", rows.join("\n"))).unwrap();
+                println!("profile written to {file}");
+            }
+            println!(
+                "| {} | {eta} | {end} | {front:.4} | {earlier:.4} | {} | {} | {:.1} |",
+                1e3 * spacing,
+                centre.join(" / "),
+                edge.join(" / "),
+                clock.elapsed().as_secs_f64()
+            );
+        }
     }
 }
 

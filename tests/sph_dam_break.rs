@@ -246,7 +246,10 @@ fn lubrication_front() -> f64 {
 /// the stopped profile: heights 0.93 / 1.02 / 1.03 at 16 s (r0 = 2.5 mm: 1.01 / 0.98 / 1.02).
 /// Like the lubrication solution it is still settling, at 2 mm/s (the lubrication one at
 /// 1 mm/s), 1.5 % short of the stopped front; nearer the tip (0.7 / 0.85 x_f) the layer is
-/// still 6-13 / 15-34 % thicker, so the profile is asserted on the body of the slump.
+/// still 6-13 / 15-34 % thicker, so the profile is asserted on the body of the slump. That
+/// is the tip still draining at this spacing: at r0 = 2.5 mm the slump reaches the stopped
+/// front at 24 s with the profile within 10 % up to 0.9 x_f, and creeps on at half the
+/// 5 mm speed (docs/SPH.md, "The tip, at two spacings"; a bench run of 4-6 minutes).
 #[test]
 fn a_slow_bingham_slump_stops_on_the_lubrication_profile() {
     let (front, earlier, ratios) = bingham_slump(1.5, 16.0, 4.0);

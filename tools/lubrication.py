@@ -9,8 +9,13 @@ explicit finite volumes with an adaptive step.
 Prints the front x_N(t) and, for Bingham, h(x) at the sample points, so the SPH run can be
 compared at the same times rather than only once stopped.
 
+With --profile CSV (x_low,x_high,top per bin: the top of an SPH run's fluid, as written by
+`SCC_BINGHAM_PROFILE=... cargo bench --bench sph -- no-table bingham`), the bins are compared
+with the highest h of the 1D solution over each bin at the last of --times, and with the
+stopped profile (the critical state at the 1D front).
+
 usage: lubrication.py newtonian MU [--dx 2e-3]
-       lubrication.py bingham ETA TAU [--dx 2e-3]
+       lubrication.py bingham ETA TAU [--dx 2e-3] [--profile CSV]
 Box 0.1 x 0.1 m, rho = 1000 kg/m^3 (as in tests/sph_dam_break.rs).
 """
 import argparse
@@ -23,6 +28,13 @@ p.add_argument("viscosity", type=float, help="mu or eta, Pa s")
 p.add_argument("tau", type=float, nargs="?", default=0.0, help="yield stress, Pa (bingham)")
 p.add_argument("--dx", type=float, default=2e-3)
 p.add_argument("--times", type=str, default="0.5,1,2,4,6,8,10,15,20")
+p.add_argument(
+    "--fractions",
+    type=str,
+    default="0.15,0.3,0.5,0.7,0.85,0.95",
+    help="bingham: also print h over the stopped profile at these fractions of x_N",
+)
+p.add_argument("--profile", type=str, help="bingham: an SPH run's surface bins to compare")
 a = p.parse_args()
 rho, g, L, H0 = 1000.0, 9.81, 0.1, 0.1
 dx = a.dx
@@ -62,5 +74,25 @@ while k < len(times):
             line += " h: " + " ".join(f"{q}={np.interp(q, x, h):.4f}" for q in probes)
             stopped = (2 * a.tau * np.clip(xn - np.array(probes), 0, None) / (rho * g)) ** 0.5
             line += " (stopped profile at this front: " + " ".join(f"{s:.4f}" for s in stopped) + ")"
+            fractions = [float(f) for f in a.fractions.split(",")]
+            over = [
+                np.interp(f * xn, x, h) / (2 * a.tau * (1 - f) * xn / (rho * g)) ** 0.5
+                for f in fractions
+            ]
+            line += " h/stopped at " + " ".join(f"{f:g}={r:.3f}" for f, r in zip(fractions, over)) + " x_N"
         print(line + f" area {h.sum() * dx:.5f}", flush=True)
         k += 1
+
+if a.profile:
+    rows = np.loadtxt(a.profile, delimiter=",", skiprows=1, ndmin=2)
+    wet = np.nonzero(h > 1e-5)[0]
+    xn = x[wet[-1]] + 0.5 * dx
+    print(f"profile {a.profile} at t {times[-1]:g}: SPH fluid reaches {rows[-1, 1]:.4f} m, 1D x_N {xn:.4f} m")
+    print("x_low x_high  SPH top   1D max  SPH/1D  stopped  SPH/stopped")
+    for lo, hi, top in rows:
+        inside = (x >= lo) & (x < hi)
+        one_d = h[inside].max() if inside.any() else 0.0
+        stopped = (2 * a.tau * max(xn - lo, 0.0) / (rho * g)) ** 0.5
+        ratio = top / one_d if one_d > 0 else float("inf")
+        rs = top / stopped if stopped > 0 else float("inf")
+        print(f"{lo:.4f} {hi:.4f}  {top:.4f}  {one_d:.4f}  {ratio:6.3f}  {stopped:.4f}  {rs:6.3f}")

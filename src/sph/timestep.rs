@@ -5,9 +5,14 @@
 //! update; with the regularised Bingham viscosity `eta + m tau_y` of Eq. 3.5 it would force
 //! steps of order 1e-9 s. The viscous term is integrated implicitly here (`viscosity`), so
 //! only limits of the explicit parts remain: the CFL condition on the particle and wall speeds
-//! and the force condition `dt <= c_f sqrt(h / |a|)` (Monaghan 1992), with `|a|` the larger of
-//! `|g|` and the largest particle acceleration of the previous step, which bounds how far a
+//! and the force condition `dt <= c_f sqrt(h / |a|)` (Monaghan 1992), which bounds how far a
 //! particle can move under its acceleration within one step relative to the kernel size.
+//! Here `|a| = |g|`, the one explicit force: the viscous and pressure accelerations are
+//! implicit in the projection (the incremental `-grad p_n / rho` of the predictor is taken
+//! back out before the pressure solve), and the velocity they give a particle is what the
+//! CFL condition of the next step is taken on. Monaghan's form with the largest particle
+//! acceleration of an explicit (weakly compressible) scheme would instead let one pressure
+//! spike at an impact cut the following step for no stability gain.
 //!
 //! The CFL condition exists so that interacting particles do not overtake each other within a
 //! step. A fluid particle with no neighbour (fluid or wall) within the kernel support `s`
