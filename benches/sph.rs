@@ -296,7 +296,8 @@ fn huppert_convergence() {
 /// 0.7 / 0.85 x_f, run straight to the end time (docs/SPH.md, Known limitations).
 /// `SCC_BINGHAM_SPACINGS` (mm, e.g. `5,2.5`) and `SCC_BINGHAM_ETAS` (`eta:end` pairs, e.g.
 /// `1.5:16`) choose the runs; `SCC_BINGHAM_BAND` (in r0, default 2, the test's 10 mm at 5 mm)
-/// the half-width of the band whose top particle is the height.
+/// the half-width of the band whose top particle is the height; `SCC_BINGHAM_PARAMS`
+/// (`cfl=0.1,pressure_tolerance=1e-10,...`) overrides a few `Params` fields.
 fn bingham_slumps() {
     let (rho, tau) = (1000.0, 17.0);
     let spacings: Vec<f64> = std::env::var("SCC_BINGHAM_SPACINGS")
@@ -331,7 +332,23 @@ fn bingham_slumps() {
             let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
             let fluid = Fluid { density: rho, rheology };
             let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
-            let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+            let mut params = Params::default();
+            if let Ok(set) = std::env::var("SCC_BINGHAM_PARAMS") {
+                for item in set.split(',') {
+                    let (key, value) = item.split_once('=').expect("key=value");
+                    let value: f64 = value.parse().expect("a number");
+                    match key {
+                        "cfl" => params.cfl = value,
+                        "pressure_tolerance" => params.pressure_tolerance = value,
+                        "viscosity_tolerance" => params.viscosity_tolerance = value,
+                        "density_invariance" => params.density_invariance = value,
+                        "shifting_coefficient" => params.shifting_coefficient = value,
+                        "max_dt" => params.max_dt = value,
+                        _ => panic!("SCC_BINGHAM_PARAMS: unknown {key}"),
+                    }
+                }
+            }
+            let mut simulation = Simulation::new(scene, params).unwrap();
             let clock = Instant::now();
             simulation.advance_to(end - 1.0, |_| {}).unwrap();
             let earlier = simulation.front_position(0).unwrap();
