@@ -204,12 +204,17 @@ fn viscous_gravity_current_follows_huppert() {
 }
 
 /// A Bingham column (tau_y 17 Pa, m = 1000 s) released from the 0.1 x 0.1 m box at r0 = 5 mm:
-/// returns the front at the end, the front `settle` seconds before it, and the height of
-/// the top particle (plus r0/2) over the critical profile of the lubrication solution,
+/// returns the front at the end, the front `settle` seconds before it, and, at each of
+/// `fractions` of the front, the height of the top particle (plus r0/2) within 2 r0 of the
+/// point over the critical profile of the lubrication solution,
 /// `h = sqrt(2 tau_y (x_f - x) / (rho g))` (the stopped state, where the basal stress
-/// `rho g h |h_x|` is the yield stress), at x = 0.15, 0.3 and 0.5 x_f.
-fn bingham_slump(eta: f64, end: f64, settle: f64) -> (f64, f64, Vec<f64>) {
+/// `rho g h |h_x|` is the yield stress). The top particle of a band is the band's highest
+/// point, so it is compared with the profile's highest point in the band, at its upstream
+/// edge `x - 2 r0`: against the profile at the centre a falling profile reads 2.5 / 4 / 8 %
+/// high at 0.5 / 0.7 / 0.85 x_f.
+fn bingham_slump(eta: f64, end: f64, settle: f64, fractions: &[f64]) -> (f64, f64, Vec<f64>) {
     let (rho, tau, spacing) = (1000.0, 17.0, 0.005);
+    let band = 2.0 * spacing;
     let fluid = Fluid { density: rho, rheology: Rheology::bingham(eta, tau, 1000.0) };
     let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
     let mut simulation = Simulation::new(scene, Params::default()).unwrap();
@@ -217,12 +222,12 @@ fn bingham_slump(eta: f64, end: f64, settle: f64) -> (f64, f64, Vec<f64>) {
     let earlier = simulation.front_position(0).unwrap();
     simulation.advance_to(end, |_| {}).unwrap();
     let front = simulation.front_position(0).unwrap();
-    let ratios = [0.15, 0.3, 0.5]
+    let ratios = fractions
         .iter()
         .map(|f| {
             let x = f * front;
-            let top = simulation.surface_height(0, 1, x, 0.01).unwrap_or(0.0);
-            top / (2.0 * tau * (front - x) / (rho * 9.81)).sqrt()
+            let top = simulation.surface_height(0, 1, x, band).unwrap_or(0.0);
+            top / (2.0 * tau * (front - (x - band)) / (rho * 9.81)).sqrt()
         })
         .collect();
     (front, earlier, ratios)
@@ -238,24 +243,25 @@ fn lubrication_front() -> f64 {
 /// The lubrication solution is the end state of a slump slow enough that inertia does not
 /// carry it past the critical profile. Measured over eta (r0 = 5 mm; heights at 0.15 / 0.3 /
 /// 0.5 x_f): eta = 1 Pa s stops by 1 s, overshoots (front 0.418 m) and is sub-critical
-/// (0.92 / 0.88 / 0.91, the test below); eta = 2 and 5 Pa s are still approaching at 16 s,
+/// (0.90 / 0.87 / 0.89, the test below); eta = 2 and 5 Pa s are still approaching at 16 s,
 /// above the profile (1.04 / 1.09 / 1.10 at eta = 2), as the 1D Bingham lubrication
 /// equation (`tools/lubrication.py bingham 5 17`: front 0.382 m at 16 s) also is. At
 /// eta = 1.5 Pa s the slump follows the 1D lubrication equation (`tools/lubrication.py
 /// bingham 1.5 17`: front 0.3920 / 0.3960 m at 12 / 16 s; this run 0.3880 / 0.3959 m) onto
-/// the stopped profile: heights 0.93 / 1.02 / 1.03 at 16 s (r0 = 2.5 mm: 1.01 / 0.98 / 1.02).
-/// Like the lubrication solution it is still settling, at 2 mm/s (the lubrication one at
-/// 1 mm/s), 1.5 % short of the stopped front; nearer the tip (0.7 / 0.85 x_f) the layer is
-/// still 6-13 / 15-34 % thicker, so the profile is asserted on the body of the slump. That
-/// is the tip still draining at this spacing: at r0 = 2.5 mm the slump reaches the stopped
-/// front at 24 s with the profile within 10 % up to 0.9 x_f, and creeps on at half the
-/// 5 mm speed (docs/SPH.md, "The tip, at two spacings"; a bench run of 4-6 minutes).
+/// the stopped profile: heights 0.92 / 1.00 / 1.00 / 1.08 at 0.15 / 0.3 / 0.5 / 0.7 x_f at
+/// 16 s (against the profile at the band's centre, the measure of earlier versions, 0.93 /
+/// 1.02 / 1.03 / 1.11). Like the lubrication solution it is still settling, at 2 mm/s (the
+/// lubrication one at 1 mm/s), 1.5 % short of the stopped front; at 0.85 x_f the layer is
+/// still 24 % thicker, so the profile is asserted up to 0.7 x_f. That is the tip still
+/// draining at this spacing: at r0 = 2.5 mm the slump reaches the stopped front at 24 s with
+/// the profile within 10 % up to 0.9 x_f, and creeps on at half the 5 mm speed (docs/SPH.md,
+/// "The tip, at two spacings"; a bench run of 4-6 minutes).
 #[test]
 fn a_slow_bingham_slump_stops_on_the_lubrication_profile() {
-    let (front, earlier, ratios) = bingham_slump(1.5, 16.0, 4.0);
+    let (front, earlier, ratios) = bingham_slump(1.5, 16.0, 4.0, &[0.15, 0.3, 0.5, 0.7]);
     let expected = lubrication_front();
     println!("front {front:.4} m ({earlier:.4} m 4 s before), lubrication {expected:.4} m");
-    println!("heights over the lubrication profile at 0.15 / 0.3 / 0.5 x_f: {ratios:.3?}");
+    println!("heights over the lubrication profile at 0.15 / 0.3 / 0.5 / 0.7 x_f: {ratios:.3?}");
     assert!((front / expected - 1.0).abs() < 0.03, "front {front} vs {expected}");
     // Settling: the early front moves at ~1 m/s; 3 mm/s is the bound.
     assert!((front - earlier).abs() < 0.012, "still moving: {earlier} -> {front}");
@@ -269,7 +275,7 @@ fn a_slow_bingham_slump_stops_on_the_lubrication_profile() {
 /// profile; this is the physics, not an error, and it is why the test above is slow.
 #[test]
 fn an_inertial_bingham_slump_stops_beyond_the_lubrication_profile() {
-    let (front, earlier, ratios) = bingham_slump(1.0, 3.0, 1.0);
+    let (front, earlier, ratios) = bingham_slump(1.0, 3.0, 1.0, &[0.15, 0.3, 0.5]);
     println!("front {front:.4} m ({earlier:.4} m 1 s before); heights {ratios:.3?}");
     assert!(front > 1.02 * lubrication_front(), "front {front}");
     assert!((front - earlier).abs() < 1e-3, "still moving: {earlier} -> {front}");
