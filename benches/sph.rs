@@ -7,7 +7,8 @@
 //! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity
 //! (`SCC_BINGHAM_SPACINGS`, `SCC_BINGHAM_ETAS`, `SCC_BINGHAM_PROFILE` for the surface that
 //! `tools/lubrication.py --profile` compares with the 1D equation);
-//! `-- free-flight` runs the reference scene with and without the free-flight step limit.
+//! `-- free-flight` runs the reference scene with and without the free-flight step limit,
+//! `-- dfsph-rule` at DFSPH's support with our CFL number and with its (0.4).
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -463,6 +464,36 @@ fn free_flight(simulated: f64) {
     );
 }
 
+/// The reference scene under the reference's own step rule. SPlisHSPlasH's DamBreakModel
+/// scene (`data/Scenes/DamBreakModel.json`: `cflMethod` 1, `cflFactor` 1,
+/// `cflMaxTimeStepSize` 0.005) takes `dt = cflFactor 0.4 d / v_max` with `d` the particle
+/// diameter, i.e. our spacing: CFL 0.4 in our terms, against our default 0.25. Both at its
+/// support (h/r0 = 1.0), side by side; `SCC_DFSPH_RULE_FIRST=1` swaps the order.
+fn dfsph_rule(simulated: f64) {
+    let ours = Params { smoothing_ratio: 1.0, ..Params::default() };
+    let theirs = Params { cfl: 0.4, max_dt: 0.005, ..ours };
+    let run_ours = || reference_scene(simulated, "h/r0 = 1.0, CFL 0.25 (ours)", ours, true);
+    let run_theirs =
+        || reference_scene(simulated, "h/r0 = 1.0, CFL 0.4, max dt 5 ms (DFSPH's)", theirs, true);
+    let (ours, theirs) = if std::env::var("SCC_DFSPH_RULE_FIRST").is_ok() {
+        let theirs = run_theirs();
+        (run_ours(), theirs)
+    } else {
+        (run_ours(), run_theirs())
+    };
+    println!(
+        "DFSPH's step rule: {} against {} steps, {:.2}x the wall time ({:.1} s per simulated s \
+         against DFSPH's 87.5), front {:+.1} mm, volume error {:.2e} vs {:.2e}",
+        theirs.steps,
+        ours.steps,
+        theirs.wall / ours.wall,
+        theirs.wall / simulated,
+        1e3 * (theirs.front - ours.front),
+        theirs.volume_error,
+        ours.volume_error
+    );
+}
+
 /// Simulated seconds of the reference scene: `SCC_REFERENCE_TIME=0.2` for a quick look; the
 /// comparison with DFSPH is per simulated second, so 1 by default.
 fn reference_time() -> f64 {
@@ -511,6 +542,9 @@ fn main() {
     }
     if args.iter().any(|a| a == "free-flight") {
         free_flight(reference_time());
+    }
+    if args.iter().any(|a| a == "dfsph-rule") {
+        dfsph_rule(reference_time());
     }
     if args.iter().any(|a| a == "bingham") {
         bingham_slumps();
