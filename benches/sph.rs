@@ -293,12 +293,18 @@ fn huppert_convergence() {
 
 /// Bingham slumps (tau_y 17 Pa, m = 1000 s, the 0.1 x 0.1 m box of `tests/sph_dam_break.rs`,
 /// r0 = 5 mm) over the plastic viscosity: the front and the heights (top particle + r0/2)
-/// over the lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))` at 0.15 / 0.3 / 0.5 /
-/// 0.7 / 0.85 x_f, run straight to the end time (docs/SPH.md, Known limitations).
-/// `SCC_BINGHAM_SPACINGS` (mm, e.g. `5,2.5`) and `SCC_BINGHAM_ETAS` (`eta:end` pairs, e.g.
-/// `1.5:16`) choose the runs; `SCC_BINGHAM_BAND` (in r0, default 2, the test's 10 mm at 5 mm)
-/// the half-width of the band whose top particle is the height; `SCC_BINGHAM_PARAMS`
-/// (`cfl=0.1,pressure_tolerance=1e-10,...`) overrides a few `Params` fields.
+/// over the lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))`, run straight to each
+/// reporting time (docs/SPH.md, Known limitations).
+///
+/// Two measures of the height at a fraction of the front: the top particle within
+/// `SCC_BINGHAM_BAND` r0 (default 2, the test's 10 mm at 5 mm) over the profile at the
+/// band's centre (at 0.15 / 0.3 / 0.5 x_f, the earlier versions' measure, which reads a
+/// falling profile high), and over the profile's highest point in the band, at its upstream
+/// edge (at 0.15 ... 0.975 x_f). `SCC_BINGHAM_SPACINGS` (mm, e.g. `5,2.5`) and
+/// `SCC_BINGHAM_ETAS` (`eta:t1+t2+...`, e.g. `1.5:16+24+32`, reported at each time of one
+/// run) choose the runs; `SCC_BINGHAM_PARAMS` (`cfl=0.1,pressure_tolerance=1e-10,...`)
+/// overrides a few `Params` fields; `SCC_BINGHAM_PROFILE=prefix` writes the surface in bins
+/// of r0 for `tools/lubrication.py --profile`.
 fn bingham_slumps() {
     let (rho, tau) = (1000.0, 17.0);
     let spacings: Vec<f64> = std::env::var("SCC_BINGHAM_SPACINGS")
@@ -307,108 +313,119 @@ fn bingham_slumps() {
             s.split(',').filter_map(|v| v.trim().parse::<f64>().ok()).map(|mm| 1e-3 * mm).collect()
         })
         .unwrap_or_else(|| vec![0.005]);
-    let runs: Vec<(f64, f64)> = std::env::var("SCC_BINGHAM_ETAS")
+    let runs: Vec<(f64, Vec<f64>)> = std::env::var("SCC_BINGHAM_ETAS")
         .ok()
         .map(|s| {
             s.split(',')
                 .filter_map(|pair| {
-                    let (eta, end) = pair.split_once(':')?;
-                    Some((eta.trim().parse().ok()?, end.trim().parse().ok()?))
+                    let (eta, times) = pair.split_once(':')?;
+                    let times: Vec<f64> =
+                        times.split('+').filter_map(|t| t.trim().parse().ok()).collect();
+                    Some((eta.trim().parse().ok()?, times))
                 })
                 .collect()
         })
-        .unwrap_or_else(|| vec![(1.0, 3.0), (1.5, 16.0), (2.0, 16.0), (5.0, 8.0)]);
+        .unwrap_or_else(|| {
+            vec![(1.0, vec![3.0]), (1.5, vec![16.0]), (2.0, vec![16.0]), (5.0, vec![8.0])]
+        });
     let band_r0: f64 =
         std::env::var("SCC_BINGHAM_BAND").ok().and_then(|b| b.parse().ok()).unwrap_or(2.0);
-    let fractions = [0.15, 0.3, 0.5, 0.7, 0.85];
+    let centred = [0.15, 0.3, 0.5];
+    let fractions = [0.15, 0.3, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.975];
+    let list = |v: &[f64]| v.iter().map(|f| format!("{f}")).collect::<Vec<_>>().join(" / ");
     println!(
-        "| r0 (mm) | eta (Pa s) | end (s) | front (m) | front 1 s before | heights / lubrication at \
-         0.15 / 0.3 / 0.5 / 0.7 / 0.85 x_f | the same against the band's highest lubrication \
-         height | wall s |"
+        "| r0 (mm) | eta (Pa s) | t (s) | front (m) | front 1 s before | over the profile at the \
+         centre, {} x_f | over its highest point in the band, {} x_f | wall s |",
+        list(&centred),
+        list(&fractions)
     );
     println!("|---|---|---|---|---|---|---|---|");
     let lubrication = |front: f64, x: f64| (2.0 * tau * (front - x).max(0.0) / (rho * 9.81)).sqrt();
     for &spacing in &spacings {
-        for &(eta, end) in &runs {
+        for (eta, times) in &runs {
+            let eta = *eta;
             let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
             let fluid = Fluid { density: rho, rheology };
             let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
-            let mut params = Params::default();
-            if let Ok(set) = std::env::var("SCC_BINGHAM_PARAMS") {
-                for item in set.split(',') {
-                    let (key, value) = item.split_once('=').expect("key=value");
-                    let value: f64 = value.parse().expect("a number");
-                    match key {
-                        "cfl" => params.cfl = value,
-                        "pressure_tolerance" => params.pressure_tolerance = value,
-                        "viscosity_tolerance" => params.viscosity_tolerance = value,
-                        "density_invariance" => params.density_invariance = value,
-                        "shifting_coefficient" => params.shifting_coefficient = value,
-                        "max_dt" => params.max_dt = value,
-                        _ => panic!("SCC_BINGHAM_PARAMS: unknown {key}"),
-                    }
-                }
-            }
-            let mut simulation = Simulation::new(scene, params).unwrap();
+            let mut simulation = Simulation::new(scene, bingham_params()).unwrap();
             let clock = Instant::now();
-            simulation.advance_to(end - 1.0, |_| {}).unwrap();
-            let earlier = simulation.front_position(0).unwrap();
-            simulation.advance_to(end, |_| {}).unwrap();
-            let front = simulation.front_position(0).unwrap();
-            let band = band_r0 * spacing;
-            let tops: Vec<f64> = fractions
-                .iter()
-                .map(|f| simulation.surface_height(0, 1, f * front, band).unwrap_or(0.0))
-                .collect();
-            // The top particle of a band is the highest point of the band: against a falling
-            // profile that is the profile at the band's upstream edge, not at its centre.
-            let centre: Vec<String> = fractions
-                .iter()
-                .zip(&tops)
-                .map(|(f, top)| format!("{:.3}", top / lubrication(front, f * front)))
-                .collect();
-            let edge: Vec<String> = fractions
-                .iter()
-                .zip(&tops)
-                .map(|(f, top)| format!("{:.3}", top / lubrication(front, f * front - band)))
-                .collect();
-            if let Ok(path) = std::env::var("SCC_BINGHAM_PROFILE") {
-                // The top of the fluid (top particle + r0/2) in bins one r0 wide, for
-                // `tools/lubrication.py --profile` to compare with the 1D equation.
-                let bins = (0.5 / spacing) as usize;
-                let mut top = vec![f64::NAN; bins];
-                for p in simulation.positions() {
-                    let b = (p[0] / spacing).floor() as usize;
-                    if b < bins && (top[b].is_nan() || top[b] < p[1]) {
-                        top[b] = p[1];
-                    }
-                }
-                let rows: Vec<String> = top
+            for &end in times {
+                simulation.advance_to(end - 1.0, |_| {}).unwrap();
+                let earlier = simulation.front_position(0).unwrap();
+                simulation.advance_to(end, |_| {}).unwrap();
+                let front = simulation.front_position(0).unwrap();
+                let band = band_r0 * spacing;
+                let top = |x: f64| simulation.surface_height(0, 1, x, band).unwrap_or(0.0);
+                // The top particle of a band is the band's highest point: against a falling
+                // profile that is the profile at the band's upstream edge, not its centre.
+                let centre: Vec<String> = centred
                     .iter()
-                    .enumerate()
-                    .filter(|(_, t)| t.is_finite())
-                    .map(|(b, t)| {
-                        format!(
-                            "{},{},{}",
-                            b as f64 * spacing,
-                            (b + 1) as f64 * spacing,
-                            t + 0.5 * spacing
-                        )
+                    .map(|f| format!("{:.3}", top(f * front) / lubrication(front, f * front)))
+                    .collect();
+                let edge: Vec<String> = fractions
+                    .iter()
+                    .map(|f| {
+                        let x = f * front;
+                        format!("{:.2}", top(x) / lubrication(front, x - band))
                     })
                     .collect();
-                let file = format!("{path}-{}mm-eta{eta}.csv", 1e3 * spacing);
-                std::fs::write(&file, format!("x_low,x_high,top\n{}\n", rows.join("\n"))).unwrap();
-                println!("profile written to {file}");
+                if let Ok(path) = std::env::var("SCC_BINGHAM_PROFILE") {
+                    let file = format!("{path}-{}mm-eta{eta}-t{end}.csv", 1e3 * spacing);
+                    write_surface(&simulation, spacing, &file);
+                    println!("profile written to {file}");
+                }
+                println!(
+                    "| {} | {eta} | {end} | {front:.4} | {earlier:.4} | {} | {} | {:.1} |",
+                    1e3 * spacing,
+                    centre.join(" / "),
+                    edge.join(" / "),
+                    clock.elapsed().as_secs_f64()
+                );
             }
-            println!(
-                "| {} | {eta} | {end} | {front:.4} | {earlier:.4} | {} | {} | {:.1} |",
-                1e3 * spacing,
-                centre.join(" / "),
-                edge.join(" / "),
-                clock.elapsed().as_secs_f64()
-            );
         }
     }
+}
+
+/// `Params::default()` with the fields named in `SCC_BINGHAM_PARAMS` (`key=value,...`).
+fn bingham_params() -> Params<2> {
+    let mut params = Params::default();
+    if let Ok(set) = std::env::var("SCC_BINGHAM_PARAMS") {
+        for item in set.split(',') {
+            let (key, value) = item.split_once('=').expect("SCC_BINGHAM_PARAMS: key=value");
+            let value: f64 = value.parse().expect("SCC_BINGHAM_PARAMS: a number");
+            match key {
+                "cfl" => params.cfl = value,
+                "pressure_tolerance" => params.pressure_tolerance = value,
+                "viscosity_tolerance" => params.viscosity_tolerance = value,
+                "density_invariance" => params.density_invariance = value,
+                "shifting_coefficient" => params.shifting_coefficient = value,
+                "max_dt" => params.max_dt = value,
+                _ => panic!("SCC_BINGHAM_PARAMS: unknown {key}"),
+            }
+        }
+    }
+    params
+}
+
+/// The top of the fluid (top particle + r0/2) in bins one r0 wide, as CSV.
+fn write_surface(simulation: &Simulation<2>, spacing: f64, file: &str) {
+    let bins = (0.5 / spacing) as usize;
+    let mut top = vec![f64::NAN; bins];
+    for p in simulation.positions() {
+        let b = (p[0] / spacing).floor() as usize;
+        if b < bins && (top[b].is_nan() || top[b] < p[1]) {
+            top[b] = p[1];
+        }
+    }
+    let rows: Vec<String> = top
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.is_finite())
+        .map(|(b, t)| {
+            format!("{},{},{}", b as f64 * spacing, (b + 1) as f64 * spacing, t + 0.5 * spacing)
+        })
+        .collect();
+    std::fs::write(file, format!("x_low,x_high,top\n{}\n", rows.join("\n"))).unwrap();
 }
 
 /// The default (the two-level preconditioner, `sph::coarse`, aggregates of 4 r0, about 900

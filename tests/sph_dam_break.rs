@@ -254,7 +254,7 @@ fn lubrication_front() -> f64 {
 /// lubrication one at 1 mm/s), 1.5 % short of the stopped front; at 0.85 x_f the layer is
 /// still 24 % thicker, so the profile is asserted up to 0.7 x_f. That is the tip still
 /// draining at this spacing: at r0 = 2.5 mm the slump reaches the stopped front at 24 s with
-/// the profile within 10 % up to 0.9 x_f, and creeps on at half the 5 mm speed (docs/SPH.md,
+/// the profile within 10 % up to 0.95 x_f, and creeps on at half the 5 mm speed (docs/SPH.md,
 /// "The tip, at two spacings"; a bench run of 4-6 minutes).
 #[test]
 fn a_slow_bingham_slump_stops_on_the_lubrication_profile() {
