@@ -341,20 +341,22 @@ fn bingham_slumps() {
     );
     println!("|---|---|---|---|---|---|---|---|");
     let lubrication = |front: f64, x: f64| (2.0 * tau * (front - x).max(0.0) / (rho * 9.81)).sqrt();
+    let params = bingham_params();
+    let profile = std::env::var("SCC_BINGHAM_PROFILE").ok();
     for &spacing in &spacings {
+        let band = band_r0 * spacing;
         for (eta, times) in &runs {
             let eta = *eta;
             let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
             let fluid = Fluid { density: rho, rheology };
             let scene = cases::dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid).unwrap();
-            let mut simulation = Simulation::new(scene, bingham_params()).unwrap();
+            let mut simulation = Simulation::new(scene, params).unwrap();
             let clock = Instant::now();
             for &end in times {
                 simulation.advance_to(end - 1.0, |_| {}).unwrap();
                 let earlier = simulation.front_position(0).unwrap();
                 simulation.advance_to(end, |_| {}).unwrap();
                 let front = simulation.front_position(0).unwrap();
-                let band = band_r0 * spacing;
                 let top = |x: f64| simulation.surface_height(0, 1, x, band).unwrap_or(0.0);
                 // The top particle of a band is the band's highest point: against a falling
                 // profile that is the profile at the band's upstream edge, not its centre.
@@ -369,7 +371,7 @@ fn bingham_slumps() {
                         format!("{:.2}", top(x) / lubrication(front, x - band))
                     })
                     .collect();
-                if let Ok(path) = std::env::var("SCC_BINGHAM_PROFILE") {
+                if let Some(path) = &profile {
                     let file = format!("{path}-{}mm-eta{eta}-t{end}.csv", 1e3 * spacing);
                     write_surface(&simulation, spacing, &file);
                     println!("profile written to {file}");
@@ -464,12 +466,7 @@ fn free_flight(simulated: f64) {
         reference_scene(simulated, "CFL on every particle", params, true)
     };
     let free = || reference_scene(simulated, "free-flight limit (default)", base, true);
-    let (all, free) = if first {
-        let free = free();
-        (all(), free)
-    } else {
-        (all(), free())
-    };
+    let (all, free) = in_order(first, all, free);
     println!(
         "free-flight limit: {} against {} steps, {:.2}x the wall time, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
         free.steps,
@@ -492,12 +489,8 @@ fn dfsph_rule(simulated: f64) {
     let run_ours = || reference_scene(simulated, "h/r0 = 1.0, CFL 0.25 (ours)", ours, true);
     let run_theirs =
         || reference_scene(simulated, "h/r0 = 1.0, CFL 0.4, max dt 5 ms (DFSPH's)", theirs, true);
-    let (ours, theirs) = if std::env::var("SCC_DFSPH_RULE_FIRST").is_ok() {
-        let theirs = run_theirs();
-        (run_ours(), theirs)
-    } else {
-        (run_ours(), run_theirs())
-    };
+    let (ours, theirs) =
+        in_order(std::env::var("SCC_DFSPH_RULE_FIRST").is_ok(), run_ours, run_theirs);
     println!(
         "DFSPH's step rule: {} against {} steps, {:.2}x the wall time ({:.1} s per simulated s \
          against DFSPH's 87.5), front {:+.1} mm, volume error {:.2e} vs {:.2e}",
@@ -509,6 +502,17 @@ fn dfsph_rule(simulated: f64) {
         theirs.volume_error,
         ours.volume_error
     );
+}
+
+/// Runs `a` then `b`, or `b` then `a` when `b_first` (the second run of a pair tends to be
+/// slower on these machines, so a comparison is run in both orders), and returns `(a, b)`.
+fn in_order<T>(b_first: bool, a: impl FnOnce() -> T, b: impl FnOnce() -> T) -> (T, T) {
+    if b_first {
+        let b = b();
+        (a(), b)
+    } else {
+        (a(), b())
+    }
 }
 
 /// Simulated seconds of the reference scene: `SCC_REFERENCE_TIME=0.2` for a quick look; the

@@ -44,6 +44,18 @@ h = np.where(x < L, H0, 0.0)
 area = h.sum() * dx
 times = [float(t) for t in a.times.split(",")]
 probes = [0.05, 0.1, 0.2, 0.3]
+
+
+def front(h):
+    """x_N: the downstream edge of the last wet cell."""
+    return x[np.nonzero(h > 1e-5)[0][-1]] + 0.5 * dx
+
+
+def stopped(xn, at):
+    """The stopped (critical) profile sqrt(2 tau (x_N - x) / (rho g)) of a front at xn."""
+    return (2 * a.tau * np.clip(xn - np.asarray(at, dtype=float), 0, None) / (rho * g)) ** 0.5
+
+
 t, k = 0.0, 0
 while k < len(times):
     hf = 0.5 * (h[1:] + h[:-1])
@@ -64,35 +76,29 @@ while k < len(times):
     h = h + dt / dx * dh
     t += dt
     if abs(t - times[k]) < 1e-12:
-        wet = np.nonzero(h > 1e-5)[0]
-        xn = x[wet[-1]] + 0.5 * dx
+        xn = front(h)
         line = f"t {t:g}: x_N {xn:.4f}"
         if a.model == "newtonian":
             sim = 1.411 * (rho * g * area**3 * t / (3 * a.viscosity)) ** 0.2
             line += f" similarity {sim:.4f} ratio {xn / sim:.4f}"
         else:
             line += " h: " + " ".join(f"{q}={np.interp(q, x, h):.4f}" for q in probes)
-            stopped = (2 * a.tau * np.clip(xn - np.array(probes), 0, None) / (rho * g)) ** 0.5
-            line += " (stopped profile at this front: " + " ".join(f"{s:.4f}" for s in stopped) + ")"
+            line += " (stopped profile at this front: " + " ".join(f"{s:.4f}" for s in stopped(xn, probes)) + ")"
             fractions = [float(f) for f in a.fractions.split(",")]
-            over = [
-                np.interp(f * xn, x, h) / (2 * a.tau * (1 - f) * xn / (rho * g)) ** 0.5
-                for f in fractions
-            ]
+            over = [np.interp(f * xn, x, h) / stopped(xn, f * xn) for f in fractions]
             line += " h/stopped at " + " ".join(f"{f:g}={r:.3f}" for f, r in zip(fractions, over)) + " x_N"
         print(line + f" area {h.sum() * dx:.5f}", flush=True)
         k += 1
 
 if a.profile:
     rows = np.loadtxt(a.profile, delimiter=",", skiprows=1, ndmin=2)
-    wet = np.nonzero(h > 1e-5)[0]
-    xn = x[wet[-1]] + 0.5 * dx
+    xn = front(h)
     print(f"profile {a.profile} at t {times[-1]:g}: SPH fluid reaches {rows[-1, 1]:.4f} m, 1D x_N {xn:.4f} m")
     print("x_low x_high  SPH top   1D max  SPH/1D  stopped  SPH/stopped")
     for lo, hi, top in rows:
         inside = (x >= lo) & (x < hi)
         one_d = h[inside].max() if inside.any() else 0.0
-        stopped = (2 * a.tau * max(xn - lo, 0.0) / (rho * g)) ** 0.5
+        critical = stopped(xn, lo)
         ratio = top / one_d if one_d > 0 else float("inf")
-        rs = top / stopped if stopped > 0 else float("inf")
-        print(f"{lo:.4f} {hi:.4f}  {top:.4f}  {one_d:.4f}  {ratio:6.3f}  {stopped:.4f}  {rs:6.3f}")
+        rs = top / critical if critical > 0 else float("inf")
+        print(f"{lo:.4f} {hi:.4f}  {top:.4f}  {one_d:.4f}  {ratio:6.3f}  {critical:.4f}  {rs:6.3f}")

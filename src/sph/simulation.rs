@@ -407,10 +407,10 @@ impl<const D: usize> Simulation<D> {
     /// the wall's kernel sums do not change as it slides, so the CFL condition applies to its
     /// speed across the wall only, and its speed along it to the free-flight distance. This
     /// is the spray that skates up a wall after a corner jet (docs/BENCHMARKS.md).
-    fn step_speeds(&self, list: &NeighbourList<D>) -> (f64, f64) {
+    fn step_speeds(&self, list: &NeighbourList<D>) -> timestep::Speeds {
         if !self.params.free_flight_step {
             let max = self.velocities.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
-            return (max, 0.0);
+            return timestep::Speeds { interacting: max, free: 0.0 };
         }
         // Only a water-like particle qualifies: its viscous number at its own CFL step,
         // `mu dt / (rho r0^2)`, below 1e-3. A viscous or yield-stress particle alone on a
@@ -424,7 +424,8 @@ impl<const D: usize> Simulation<D> {
         let first = self.fluid_count;
         let body_velocity: Vec<Vector<D>> =
             self.scene.bodies.iter().map(|b| b.motion.velocity(self.time)).collect();
-        self.velocities
+        let (interacting, free) = self
+            .velocities
             .par_iter()
             .enumerate()
             .map(|(i, v)| {
@@ -449,7 +450,8 @@ impl<const D: usize> Simulation<D> {
                     (speed, 0.0)
                 }
             })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        timestep::Speeds { interacting, free }
     }
 
     /// Advances one step of at most `max_dt` seconds.
@@ -492,8 +494,8 @@ impl<const D: usize> Simulation<D> {
         timings.neighbours = start.elapsed().as_secs_f64();
 
         // Time step.
-        let (interacting_speed, free_speed) = self.step_speeds(&list);
-        let max_fluid_speed = interacting_speed.max(free_speed);
+        let mut speeds = self.step_speeds(&list);
+        let max_fluid_speed = speeds.interacting.max(speeds.free);
         let max_wall_speed = self
             .scene
             .bodies
@@ -507,10 +509,7 @@ impl<const D: usize> Simulation<D> {
             force_number: self.params.force_number,
             max_dt: self.params.max_dt,
         };
-        let speeds = timestep::Speeds {
-            interacting: interacting_speed.max(max_wall_speed),
-            free: free_speed,
-        };
+        speeds.interacting = speeds.interacting.max(max_wall_speed);
         let mut dt = timestep::choose(
             &limits,
             self.scene.spacing,
