@@ -9,6 +9,10 @@
 //! `tools/lubrication.py --profile` compares with the 1D equation);
 //! `-- free-flight` runs the reference scene with and without the free-flight step limit,
 //! `-- dfsph-rule` at DFSPH's support with our CFL number and with its (0.4).
+//! `-- dfsph-tolerance` DFSPH's rule at pressure tolerances 1e-6 and 1e-4.
+//! `-- dfsph-fluid` DFSPH's rule with water and with the fluid and walls of its scene file
+//! (nu = 0.01 m^2/s, free slip); `SCC_REFERENCE_CENTRED=1` puts the reference cube where that
+//! file does (centred across the width, 5 cm above the floor).
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -97,15 +101,35 @@ struct ReferenceRun {
 }
 
 fn reference_scene(simulated: f64, label: &str, params: Params<3>, verbose: bool) -> ReferenceRun {
+    let walls = scc::sph::Body::fixed("box");
+    reference_scene_of(simulated, label, params, Fluid::water(), walls, verbose)
+}
+
+/// [`reference_scene`] with another fluid and wall.
+fn reference_scene_of(
+    simulated: f64,
+    label: &str,
+    params: Params<3>,
+    fluid: Fluid,
+    walls: scc::sph::Body<3>,
+    verbose: bool,
+) -> ReferenceRun {
     // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
     // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
     let spacing = 0.025;
-    let mut scene = Scene::<3>::new(spacing, Fluid::water()).unwrap();
-    let walls = scene.add_body(scc::sph::Body::fixed("box")).unwrap();
+    let mut scene = Scene::<3>::new(spacing, fluid).unwrap();
+    let walls = scene.add_body(walls).unwrap();
     let v = |x: f64, y: f64, z: f64| scc::sph::Vector::<3>::new(x, y, z);
     // 39 layers per side: a cube of 39 r0 = 0.975 m edge, 5 cm from the end wall x = 0.
     let edge = 39.0 * spacing;
-    scene.fluid_box(v(0.05, 0.0, 0.0), v(0.05 + edge, edge, edge)).unwrap();
+    // SCC_REFERENCE_CENTRED=1: where the scene file puts it, centred across the width
+    // and 5 cm above the floor.
+    let (y0, z0) = if std::env::var("SCC_REFERENCE_CENTRED").is_ok() {
+        (0.5 * (1.5 - edge), 0.05)
+    } else {
+        (0.0, 0.0)
+    };
+    scene.fluid_box(v(0.05, y0, z0), v(0.05 + edge, y0 + edge, z0 + edge)).unwrap();
     // Closed, like SPlisHSPlasH's DamBreakModel box: a corner jet at the back and side walls
     // throws spray at 11 m/s from t = 0.28 s, which would leave an open box's domain.
     scene.container(walls, v(0.0, 0.0, 0.0), v(4.0, 1.5, 3.0), 3, false).unwrap();
@@ -504,6 +528,68 @@ fn dfsph_rule(simulated: f64) {
     );
 }
 
+/// DFSPH's step rule at our default pressure tolerance (1e-6) and at 1e-4, the setting
+/// measured free on this scene (docs/BENCHMARKS.md, "Time step and pressure tolerance
+/// against the front"), side by side; `SCC_DFSPH_TOLERANCE_FIRST=1` runs 1e-4 first.
+fn dfsph_tolerance(simulated: f64) {
+    let tight = Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+    let loose = Params { pressure_tolerance: 1e-4, ..tight };
+    let run_tight = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-6", tight, true);
+    let run_loose = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-4", loose, true);
+    let (tight, loose) =
+        in_order(std::env::var("SCC_DFSPH_TOLERANCE_FIRST").is_ok(), run_tight, run_loose);
+    println!(
+        "pressure tolerance 1e-4 under DFSPH's rule: {} against {} steps, {:.2}x the wall time \
+         ({:.1} s per simulated s against DFSPH's 87.5), front {:+.1} mm, volume error {:.2e} \
+         vs {:.2e}",
+        loose.steps,
+        tight.steps,
+        loose.wall / tight.wall,
+        loose.wall / simulated,
+        1e3 * (loose.front - tight.front),
+        loose.volume_error,
+        tight.volume_error
+    );
+}
+
+/// The reference scene with the fluid SPlisHSPlasH's DamBreakModel scene file sets, under its
+/// step rule and at its support: `viscosityMethod` 1 (its "Standard" viscosity,
+/// `a_i = 2 (D + 2) nu sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij`,
+/// the Morris/Monaghan form of `nu laplacian v`) with `viscosity` 0.01, i.e. a kinematic
+/// viscosity of 0.01 m^2/s, mu = 10 Pa s at rho 1000; and `viscosityBoundary` left at 0,
+/// i.e. free-slip walls. Its surface tension (0.2, Becker & Teschner 2007) is not modelled
+/// here. Side by side with water in a no-slip box under the same rule;
+/// `SCC_DFSPH_FLUID_FIRST=1` runs the scene file's fluid first.
+fn dfsph_fluid(simulated: f64) {
+    let rule = Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+    let water = || reference_scene(simulated, "water, no-slip box (DFSPH's rule)", rule, true);
+    let scene_file = || {
+        let fluid =
+            Fluid { density: 1000.0, rheology: scc::sph::Rheology::Newtonian { viscosity: 10.0 } };
+        let walls = scc::sph::Body {
+            condition: scc::sph::WallCondition::FreeSlip,
+            ..scc::sph::Body::fixed("box")
+        };
+        let label = "nu = 0.01 m^2/s, free-slip box (DFSPH's scene file, its rule)";
+        reference_scene_of(simulated, label, rule, fluid, walls, true)
+    };
+    let (water, scene_file) =
+        in_order(std::env::var("SCC_DFSPH_FLUID_FIRST").is_ok(), water, scene_file);
+    println!(
+        "DFSPH's scene-file fluid: {} against {} steps (water), {:.2}x the wall time ({:.1} s \
+         per simulated s against DFSPH's 87.5), front {:.4} against {:.4} m, volume error \
+         {:.2e} vs {:.2e}",
+        scene_file.steps,
+        water.steps,
+        scene_file.wall / water.wall,
+        scene_file.wall / simulated,
+        scene_file.front,
+        water.front,
+        scene_file.volume_error,
+        water.volume_error
+    );
+}
+
 /// Runs `a` then `b`, or `b` then `a` when `b_first` (the second run of a pair tends to be
 /// slower on these machines, so a comparison is run in both orders), and returns `(a, b)`.
 fn in_order<T>(b_first: bool, a: impl FnOnce() -> T, b: impl FnOnce() -> T) -> (T, T) {
@@ -566,6 +652,12 @@ fn main() {
     }
     if args.iter().any(|a| a == "dfsph-rule") {
         dfsph_rule(reference_time());
+    }
+    if args.iter().any(|a| a == "dfsph-tolerance") {
+        dfsph_tolerance(reference_time());
+    }
+    if args.iter().any(|a| a == "dfsph-fluid") {
+        dfsph_fluid(reference_time());
     }
     if args.iter().any(|a| a == "bingham") {
         bingham_slumps();
