@@ -9,7 +9,8 @@
 //! `tools/lubrication.py --profile` compares with the 1D equation);
 //! `-- free-flight` runs the reference scene with and without the free-flight step limit,
 //! `-- dfsph-rule` at DFSPH's support with our CFL number and with its (0.4).
-//! `-- dfsph-tolerance` DFSPH's rule at pressure tolerances 1e-6 and 1e-4.
+//! `-- dfsph-tolerance` DFSPH's rule at pressure tolerances 1e-6 and 1e-4; `-- jet` the corner
+//! jet against the free-surface and gradient settings (`SCC_JET_VARIANTS`).
 //! `-- dfsph-fluid` DFSPH's rule with water and with the fluid and walls of its scene file
 //! (nu = 0.01 m^2/s, free slip); `SCC_REFERENCE_CENTRED=1` puts the reference cube where that
 //! file does (centred across the width, 5 cm above the floor).
@@ -100,22 +101,8 @@ struct ReferenceRun {
     volume_error: f64,
 }
 
-fn reference_scene(simulated: f64, label: &str, params: Params<3>, verbose: bool) -> ReferenceRun {
-    let walls = scc::sph::Body::fixed("box");
-    reference_scene_of(simulated, label, params, Fluid::water(), walls, verbose)
-}
-
-/// [`reference_scene`] with another fluid and wall.
-fn reference_scene_of(
-    simulated: f64,
-    label: &str,
-    params: Params<3>,
-    fluid: Fluid,
-    walls: scc::sph::Body<3>,
-    verbose: bool,
-) -> ReferenceRun {
-    // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
-    // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
+/// The reference scene's particles: the cube, 5 cm from the end wall, in the closed box.
+fn reference_scene_build(fluid: Fluid, walls: scc::sph::Body<3>) -> Scene<3> {
     let spacing = 0.025;
     let mut scene = Scene::<3>::new(spacing, fluid).unwrap();
     let walls = scene.add_body(walls).unwrap();
@@ -133,6 +120,26 @@ fn reference_scene_of(
     // Closed, like SPlisHSPlasH's DamBreakModel box: a corner jet at the back and side walls
     // throws spray at 11 m/s from t = 0.28 s, which would leave an open box's domain.
     scene.container(walls, v(0.0, 0.0, 0.0), v(4.0, 1.5, 3.0), 3, false).unwrap();
+    scene
+}
+
+fn reference_scene(simulated: f64, label: &str, params: Params<3>, verbose: bool) -> ReferenceRun {
+    let walls = scc::sph::Body::fixed("box");
+    reference_scene_of(simulated, label, params, Fluid::water(), walls, verbose)
+}
+
+/// [`reference_scene`] with another fluid and wall.
+fn reference_scene_of(
+    simulated: f64,
+    label: &str,
+    params: Params<3>,
+    fluid: Fluid,
+    walls: scc::sph::Body<3>,
+    verbose: bool,
+) -> ReferenceRun {
+    // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
+    // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
+    let scene = reference_scene_build(fluid, walls);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         let setup = Instant::now();
@@ -416,21 +423,76 @@ fn bingham_slumps() {
 fn bingham_params() -> Params<2> {
     let mut params = Params::default();
     if let Ok(set) = std::env::var("SCC_BINGHAM_PARAMS") {
-        for item in set.split(',') {
-            let (key, value) = item.split_once('=').expect("SCC_BINGHAM_PARAMS: key=value");
-            let value: f64 = value.parse().expect("SCC_BINGHAM_PARAMS: a number");
-            match key {
-                "cfl" => params.cfl = value,
-                "pressure_tolerance" => params.pressure_tolerance = value,
-                "viscosity_tolerance" => params.viscosity_tolerance = value,
-                "density_invariance" => params.density_invariance = value,
-                "shifting_coefficient" => params.shifting_coefficient = value,
-                "max_dt" => params.max_dt = value,
-                _ => panic!("SCC_BINGHAM_PARAMS: unknown {key}"),
-            }
-        }
+        set_params(&mut params, &set, "SCC_BINGHAM_PARAMS");
     }
     params
+}
+
+/// Sets the fields named in `set` (`key=value,...`; a bool as 0 or 1); `name` is for messages.
+fn set_params<const D: usize>(params: &mut Params<D>, set: &str, name: &str) {
+    for item in set.split(',').filter(|i| !i.trim().is_empty()) {
+        let (key, value) = item.split_once('=').unwrap_or_else(|| panic!("{name}: key=value"));
+        let value: f64 = value.trim().parse().unwrap_or_else(|_| panic!("{name}: a number"));
+        match key.trim() {
+            "cfl" => params.cfl = value,
+            "max_dt" => params.max_dt = value,
+            "smoothing_ratio" => params.smoothing_ratio = value,
+            "pressure_tolerance" => params.pressure_tolerance = value,
+            "viscosity_tolerance" => params.viscosity_tolerance = value,
+            "density_invariance" => params.density_invariance = value,
+            "shifting_coefficient" => params.shifting_coefficient = value,
+            "max_shift" => params.max_shift = value,
+            "free_surface_threshold" => params.free_surface_threshold = value,
+            "correction_min_determinant" => params.correction_min_determinant = value,
+            "surface_correction_min_determinant" => {
+                params.surface_correction_min_determinant = value
+            }
+            "incremental_pressure" => params.incremental_pressure = value != 0.0,
+            "free_flight_step" => params.free_flight_step = value != 0.0,
+            _ => panic!("{name}: unknown {key}"),
+        }
+    }
+}
+
+/// What sets the reference scene's step after t = 0.27 s, the corner jet, against the
+/// settings of the free surface and the gradient: under DFSPH's rule at its support, each
+/// variant of `SCC_JET_VARIANTS` (`name:key=value,...;name:...`, keys as `set_params`; an
+/// empty list after the colon is the rule alone) run to 0.45 s, with the steps, the largest
+/// fluid speed and the front every 0.05 s from 0.25 s.
+fn jet_probe() {
+    let variants = std::env::var("SCC_JET_VARIANTS").unwrap_or_else(|_| "rule:".to_string());
+    let times = [0.25, 0.3, 0.35, 0.4, 0.45];
+    println!(
+        "| variant | steps at {} s | largest speed (m/s) | front (m) | volume error at {} s |",
+        times.map(|t| t.to_string()).join(" / "),
+        times[times.len() - 1]
+    );
+    println!("|---|---|---|---|---|");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    for variant in variants.split(';').filter(|v| !v.trim().is_empty()) {
+        let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
+        let mut params =
+            Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+        set_params(&mut params, set, "SCC_JET_VARIANTS");
+        let scene = reference_scene_build(Fluid::water(), scc::sph::Body::fixed("box"));
+        let (mut steps, mut speeds, mut fronts) = (Vec::new(), Vec::new(), Vec::new());
+        let volume_error = pool.install(|| {
+            let mut simulation = Simulation::new(scene, params).unwrap();
+            for &t in &times {
+                simulation.advance_to(t, |_| {}).unwrap();
+                steps.push(simulation.steps().to_string());
+                speeds.push(format!("{:.1}", simulation.max_speed()));
+                fronts.push(format!("{:.4}", simulation.front_position(0).unwrap()));
+            }
+            simulation.volume_error().unwrap()
+        });
+        println!(
+            "| {name} {set} | {} | {} | {} | {volume_error:.2e} |",
+            steps.join(" / "),
+            speeds.join(" / "),
+            fronts.join(" / ")
+        );
+    }
 }
 
 /// The top of the fluid (top particle + r0/2) in bins one r0 wide, as CSV.
@@ -652,6 +714,9 @@ fn main() {
     }
     if args.iter().any(|a| a == "dfsph-rule") {
         dfsph_rule(reference_time());
+    }
+    if args.iter().any(|a| a == "jet") {
+        jet_probe();
     }
     if args.iter().any(|a| a == "dfsph-tolerance") {
         dfsph_tolerance(reference_time());
