@@ -454,6 +454,28 @@ fn set_params<const D: usize>(params: &mut Params<D>, set: &str, name: &str) {
     }
 }
 
+/// The largest speed of a fluid particle with no other fluid particle within the kernel
+/// support (alone, in free flight or on a wall) and of one with at least one (m/s). Only the
+/// particles faster than half the largest speed are tested, by brute force: they are few.
+fn spray_speeds(simulation: &Simulation<3>) -> (f64, f64) {
+    let support = simulation.kernel().support();
+    let x = simulation.positions();
+    let n = simulation.fluid_count();
+    let v = simulation.velocities();
+    let max = simulation.max_speed();
+    let (mut alone, mut clustered) = (0.0f64, 0.0f64);
+    for i in (0..n).filter(|&i| v[i].norm() > 0.5 * max) {
+        let has_neighbour = (0..n).any(|j| j != i && (x[j] - x[i]).norm() < support);
+        let speed = v[i].norm();
+        if has_neighbour {
+            clustered = clustered.max(speed);
+        } else {
+            alone = alone.max(speed);
+        }
+    }
+    (alone, clustered)
+}
+
 /// What sets the reference scene's step after t = 0.27 s, the corner jet, against the
 /// settings of the free surface and the gradient: under DFSPH's rule at its support, each
 /// variant of `SCC_JET_VARIANTS` (`name:key=value,...;name:...`, keys as `set_params`; an
@@ -463,7 +485,7 @@ fn jet_probe() {
     let variants = std::env::var("SCC_JET_VARIANTS").unwrap_or_else(|_| "rule:".to_string());
     let times = [0.25, 0.3, 0.35, 0.4, 0.45];
     println!(
-        "| variant | steps at {} s | largest speed (m/s) | front (m) | volume error at {} s |",
+        "| variant | steps at {} s | largest speed (m/s) (alone / with a fluid neighbour) | front (m) | volume error at {} s |",
         times.map(|t| t.to_string()).join(" / "),
         times[times.len() - 1]
     );
@@ -481,7 +503,8 @@ fn jet_probe() {
             for &t in &times {
                 simulation.advance_to(t, |_| {}).unwrap();
                 steps.push(simulation.steps().to_string());
-                speeds.push(format!("{:.1}", simulation.max_speed()));
+                let (alone, clustered) = spray_speeds(&simulation);
+                speeds.push(format!("{:.1} ({alone:.1} / {clustered:.1})", simulation.max_speed()));
                 fronts.push(format!("{:.4}", simulation.front_position(0).unwrap()));
             }
             simulation.volume_error().unwrap()
