@@ -456,7 +456,8 @@ fn set_params<const D: usize>(params: &mut Params<D>, set: &str, name: &str) {
 
 /// The largest speed of a fluid particle with no other fluid particle within the kernel
 /// support (alone, in free flight or on a wall) and of one with at least one (m/s). Only the
-/// particles faster than half the largest speed are tested, by brute force: they are few.
+/// particles faster than half the largest speed are tested, by brute force (a few seconds
+/// at most on the reference scene).
 fn spray_speeds(simulation: &Simulation<3>) -> (f64, f64) {
     let support = simulation.kernel().support();
     let x = simulation.positions();
@@ -493,8 +494,7 @@ fn jet_probe() {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     for variant in variants.split(';').filter(|v| !v.trim().is_empty()) {
         let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
-        let mut params =
-            Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+        let mut params = dfsph_rule_params();
         set_params(&mut params, set, "SCC_JET_VARIANTS");
         let scene = reference_scene_build(Fluid::water(), scc::sph::Body::fixed("box"));
         let (mut steps, mut speeds, mut fronts) = (Vec::new(), Vec::new(), Vec::new());
@@ -594,7 +594,7 @@ fn free_flight(simulated: f64) {
 /// support (h/r0 = 1.0), side by side; `SCC_DFSPH_RULE_FIRST=1` swaps the order.
 fn dfsph_rule(simulated: f64) {
     let ours = Params { smoothing_ratio: 1.0, ..Params::default() };
-    let theirs = Params { cfl: 0.4, max_dt: 0.005, ..ours };
+    let theirs = dfsph_rule_params();
     let run_ours = || reference_scene(simulated, "h/r0 = 1.0, CFL 0.25 (ours)", ours, true);
     let run_theirs =
         || reference_scene(simulated, "h/r0 = 1.0, CFL 0.4, max dt 5 ms (DFSPH's)", theirs, true);
@@ -617,7 +617,7 @@ fn dfsph_rule(simulated: f64) {
 /// measured free on this scene (docs/BENCHMARKS.md, "Time step and pressure tolerance
 /// against the front"), side by side; `SCC_DFSPH_TOLERANCE_FIRST=1` runs 1e-4 first.
 fn dfsph_tolerance(simulated: f64) {
-    let tight = Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+    let tight = dfsph_rule_params();
     let loose = Params { pressure_tolerance: 1e-4, ..tight };
     let run_tight = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-6", tight, true);
     let run_loose = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-4", loose, true);
@@ -646,7 +646,7 @@ fn dfsph_tolerance(simulated: f64) {
 /// here. Side by side with water in a no-slip box under the same rule;
 /// `SCC_DFSPH_FLUID_FIRST=1` runs the scene file's fluid first.
 fn dfsph_fluid(simulated: f64) {
-    let rule = Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() };
+    let rule = dfsph_rule_params();
     let water = || reference_scene(simulated, "water, no-slip box (DFSPH's rule)", rule, true);
     let scene_file = || {
         let fluid =
@@ -673,6 +673,12 @@ fn dfsph_fluid(simulated: f64) {
         scene_file.volume_error,
         water.volume_error
     );
+}
+
+/// DFSPH's step rule at its support: CFL 0.4 in our terms, dt at most 5 ms, h/r0 = 1.0
+/// ([`dfsph_rule`]).
+fn dfsph_rule_params() -> Params<3> {
+    Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() }
 }
 
 /// Runs `a` then `b`, or `b` then `a` when `b_first` (the second run of a pair tends to be
