@@ -600,17 +600,7 @@ fn dfsph_rule(simulated: f64) {
         || reference_scene(simulated, "h/r0 = 1.0, CFL 0.4, max dt 5 ms (DFSPH's)", theirs, true);
     let (ours, theirs) =
         in_order(std::env::var("SCC_DFSPH_RULE_FIRST").is_ok(), run_ours, run_theirs);
-    println!(
-        "DFSPH's step rule: {} against {} steps, {:.2}x the wall time ({:.1} s per simulated s \
-         against DFSPH's 87.5), front {:+.1} mm, volume error {:.2e} vs {:.2e}",
-        theirs.steps,
-        ours.steps,
-        theirs.wall / ours.wall,
-        theirs.wall / simulated,
-        1e3 * (theirs.front - ours.front),
-        theirs.volume_error,
-        ours.volume_error
-    );
+    report_pair("DFSPH's step rule", &theirs, &ours, simulated);
 }
 
 /// DFSPH's step rule at our default pressure tolerance (1e-6) and at 1e-4, the setting
@@ -623,18 +613,7 @@ fn dfsph_tolerance(simulated: f64) {
     let run_loose = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-4", loose, true);
     let (tight, loose) =
         in_order(std::env::var("SCC_DFSPH_TOLERANCE_FIRST").is_ok(), run_tight, run_loose);
-    println!(
-        "pressure tolerance 1e-4 under DFSPH's rule: {} against {} steps, {:.2}x the wall time \
-         ({:.1} s per simulated s against DFSPH's 87.5), front {:+.1} mm, volume error {:.2e} \
-         vs {:.2e}",
-        loose.steps,
-        tight.steps,
-        loose.wall / tight.wall,
-        loose.wall / simulated,
-        1e3 * (loose.front - tight.front),
-        loose.volume_error,
-        tight.volume_error
-    );
+    report_pair("pressure tolerance 1e-4 under DFSPH's rule", &loose, &tight, simulated);
 }
 
 /// The reference scene with the fluid SPlisHSPlasH's DamBreakModel scene file sets, under its
@@ -660,18 +639,24 @@ fn dfsph_fluid(simulated: f64) {
     };
     let (water, scene_file) =
         in_order(std::env::var("SCC_DFSPH_FLUID_FIRST").is_ok(), water, scene_file);
+    report_pair("DFSPH's scene-file fluid", &scene_file, &water, simulated);
+}
+
+/// One line comparing run `run` with the `base` it was run beside: steps, wall-time ratio,
+/// wall seconds per simulated second (against DFSPH's 87.5), fronts and volume errors.
+fn report_pair(what: &str, run: &ReferenceRun, base: &ReferenceRun, simulated: f64) {
     println!(
-        "DFSPH's scene-file fluid: {} against {} steps (water), {:.2}x the wall time ({:.1} s \
-         per simulated s against DFSPH's 87.5), front {:.4} against {:.4} m, volume error \
-         {:.2e} vs {:.2e}",
-        scene_file.steps,
-        water.steps,
-        scene_file.wall / water.wall,
-        scene_file.wall / simulated,
-        scene_file.front,
-        water.front,
-        scene_file.volume_error,
-        water.volume_error
+        "{what}: {} against {} steps, {:.2}x the wall time ({:.1} s per simulated s against \
+         DFSPH's 87.5), front {:.4} against {:.4} m ({:+.1} mm), volume error {:.2e} vs {:.2e}",
+        run.steps,
+        base.steps,
+        run.wall / base.wall,
+        run.wall / simulated,
+        run.front,
+        base.front,
+        1e3 * (run.front - base.front),
+        run.volume_error,
+        base.volume_error
     );
 }
 
