@@ -576,15 +576,7 @@ fn free_flight(simulated: f64) {
     };
     let free = || reference_scene(simulated, "free-flight limit (default)", base, true);
     let (all, free) = in_order(first, all, free);
-    println!(
-        "free-flight limit: {} against {} steps, {:.2}x the wall time, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
-        free.steps,
-        all.steps,
-        free.wall / all.wall,
-        1e3 * (free.front - all.front),
-        free.volume_error,
-        all.volume_error
-    );
+    report_pair("free-flight limit", &free, &all, simulated);
 }
 
 /// The reference scene under the reference's own step rule. SPlisHSPlasH's DamBreakModel
