@@ -14,6 +14,8 @@
 //! `-- dfsph-fluid` DFSPH's rule with water and with the fluid and walls of its scene file
 //! (nu = 0.01 m^2/s, free slip); `SCC_REFERENCE_CENTRED=1` puts the reference cube where that
 //! file does (centred across the width, 5 cm above the floor).
+//! `-- rule-variants` DFSPH's rule once per variant of `SCC_RULE_VARIANTS` (same format as
+//! `SCC_JET_VARIANTS`), each timed against the first.
 //! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
 //! choose them); `-- no-table` skips the table.
 
@@ -149,11 +151,13 @@ fn reference_scene_of(
         let clock = Instant::now();
         let mut steps = 0u64;
         let mut iterations = 0usize;
+        let mut viscous_iterations = 0usize;
         let mut progress = 0.0;
         simulation
             .advance_to(simulated, |info| {
                 steps += 1;
                 iterations += info.pressure.iterations;
+                viscous_iterations += info.viscosity.iterations;
                 shares.neighbours += info.timings.neighbours;
                 shares.pressure += info.timings.pressure;
                 shares.viscosity += info.timings.viscosity;
@@ -175,9 +179,10 @@ fn reference_scene_of(
                 simulation.wall_count()
             );
             println!(
-                "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {:.2e} s, {:.0} pressure CG iterations per step",
+                "  simulated {simulated} s in {steps} steps, wall {wall:.1} s: {rate:.3e} particle-steps/s, mean dt {:.2e} s, {:.0} pressure and {:.1} viscous CG iterations per step",
                 simulated / steps as f64,
-                iterations as f64 / steps as f64
+                iterations as f64 / steps as f64,
+                viscous_iterations as f64 / steps as f64
             );
             println!(
                 "  shares: neighbours {:.0} %, pressure {:.0} %, viscosity {:.0} %",
@@ -449,6 +454,7 @@ fn set_params<const D: usize>(params: &mut Params<D>, set: &str, name: &str) {
             }
             "incremental_pressure" => params.incremental_pressure = value != 0.0,
             "free_flight_step" => params.free_flight_step = value != 0.0,
+            "reorder_interval" => params.reorder_interval = value as usize,
             _ => panic!("{name}: unknown {key}"),
         }
     }
@@ -634,6 +640,26 @@ fn dfsph_fluid(simulated: f64) {
     report_pair("DFSPH's scene-file fluid", &scene_file, &water, simulated);
 }
 
+/// The reference scene under DFSPH's rule once per variant of `SCC_RULE_VARIANTS`
+/// (`name:key=value,...;name:...`, keys as `set_params`, an empty list after the colon the
+/// rule alone), in that order, each compared with the first through [`report_pair`].
+fn rule_variants(simulated: f64) {
+    let variants = std::env::var("SCC_RULE_VARIANTS").unwrap_or_else(|_| "rule:".to_string());
+    let mut first = None;
+    for variant in variants.split(';').filter(|v| !v.trim().is_empty()) {
+        let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
+        let mut params = dfsph_rule_params();
+        set_params(&mut params, set, "SCC_RULE_VARIANTS");
+        let run = reference_scene(simulated, &format!("{name} {set}"), params, true);
+        match &first {
+            None => first = Some((name.to_string(), run)),
+            Some((base_name, base)) => {
+                report_pair(&format!("{name} against {base_name}"), &run, base, simulated)
+            }
+        }
+    }
+}
+
 /// One line comparing run `run` with the `base` it was run beside: steps, wall-time ratio,
 /// wall seconds per simulated second (against DFSPH's 87.5), fronts and volume errors.
 fn report_pair(what: &str, run: &ReferenceRun, base: &ReferenceRun, simulated: f64) {
@@ -720,6 +746,9 @@ fn main() {
     }
     if args.iter().any(|a| a == "dfsph-rule") {
         dfsph_rule(reference_time());
+    }
+    if args.iter().any(|a| a == "rule-variants") {
+        rule_variants(reference_time());
     }
     if args.iter().any(|a| a == "jet") {
         jet_probe();

@@ -109,13 +109,22 @@ fn deep_tank_with_the_two_level_preconditioner_stays_hydrostatic() {
     assert!(volume < 1e-3, "volume drift {volume}");
     let top = two_level.positions().iter().map(|x| x[1]).fold(f64::MIN, f64::max);
     let g = 9.81;
-    for (i, (x, p)) in two_level.positions().iter().zip(two_level.pressures()).enumerate() {
+    // The runs may store their particles in different orders (a particle on a cell boundary
+    // is binned by its last bits), so they are matched by id.
+    let mut jacobi_pressure = vec![f64::NAN; jacobi.fluid_count()];
+    for (&id, &p) in jacobi.ids().iter().zip(jacobi.pressures()) {
+        jacobi_pressure[id as usize] = p;
+    }
+    for ((x, p), &id) in
+        two_level.positions().iter().zip(two_level.pressures()).zip(two_level.ids())
+    {
         let below = top - x[1];
         if below > 1.5 * 0.0125 {
             let hydrostatic = 1000.0 * g * below;
             assert!((p - hydrostatic).abs() < 0.02 * hydrostatic, "{p} vs {hydrostatic}");
             // Same positions (both at rest), pressures within the two solves' tolerances.
-            assert!((p - jacobi.pressures()[i]).abs() < 1e-3 * hydrostatic);
+            let other = jacobi_pressure[id as usize];
+            assert!((p - other).abs() < 1e-3 * hydrostatic, "particle {id}: {p} vs {other}");
         }
     }
     assert!(two_level.max_speed() < 0.01 * (g * 1.0f64).sqrt());

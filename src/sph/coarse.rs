@@ -111,29 +111,44 @@ impl CoarseLevel {
         }
         // Galerkin rows: sum over the members of their operator rows, with the columns
         // lumped by aggregate. Each row couples to a few neighbouring aggregates only.
+        // A pair inside the aggregate adds +a and -a to the diagonal and is skipped; most
+        // pairs are such pairs (64 members of ~33 neighbours in 3D), and the search of
+        // the row for the others starts at the entry the previous pair hit, since
+        // consecutive neighbours mostly share an aggregate.
         let rows: Vec<Vec<(u32, f64)>> = (0..m)
             .into_par_iter()
             .map(|c| {
-                let mut row: Vec<(u32, f64)> = vec![(c as u32, 0.0)];
-                let mut add = |d: u32, v: f64| match row.iter_mut().find(|e| e.0 == d) {
-                    Some(e) => e.1 += v,
-                    None => row.push((d, v)),
-                };
+                let own = c as u32;
+                let mut diagonal_sum = 0.0;
+                let mut row: Vec<(u32, f64)> = Vec::new();
+                let mut last = 0;
                 for &i in &members[member_start[c]..member_start[c + 1]] {
                     let i = i as usize;
-                    add(c as u32, shift * diagonal[i]);
+                    diagonal_sum += shift * diagonal[i];
                     for k in list.fluid_pairs(i) {
                         let j = list.index[k] as usize;
-                        if j == i {
+                        let other = aggregate[j];
+                        if other == own {
                             continue;
                         }
                         let a = list.laplacian[k];
-                        add(c as u32, a);
-                        if aggregate[j] != NONE {
-                            add(aggregate[j], -a);
+                        diagonal_sum += a;
+                        if other == NONE {
+                            continue;
                         }
+                        if row.get(last).is_none_or(|e| e.0 != other) {
+                            last = match row.iter().position(|e| e.0 == other) {
+                                Some(at) => at,
+                                None => {
+                                    row.push((other, 0.0));
+                                    row.len() - 1
+                                }
+                            };
+                        }
+                        row[last].1 -= a;
                     }
                 }
+                row.push((own, diagonal_sum));
                 row.sort_by_key(|e| e.0);
                 row
             })

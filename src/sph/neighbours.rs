@@ -133,6 +133,27 @@ impl<const D: usize> CellGrid<D> {
         support: f64,
         periodicity: &Periodicity<D>,
     ) -> Result<Self> {
+        Self::build_aligned(positions, range, support, periodicity, None)
+    }
+
+    /// [`CellGrid::build`] with the cell boundaries of the non-periodic axes on the lattice
+    /// `anchor + k support` (e.g. another grid's [`CellGrid::origin`]) instead of at the
+    /// particles' lower bound.
+    ///
+    /// Why: the search reuses one particle's gathered candidates for the next one in the
+    /// same cell, once per grid. A fluid grid whose origin follows the fluid's lower bound
+    /// cuts the cells differently from the wall grid and from one step to the next, so a
+    /// run of particles that share a fluid cell straddles wall cells, and the run breaks
+    /// as soon as the fluid moves; measured on the 59k reference scene, 1.35 particles per
+    /// gathered set. On one lattice, the cell of a particle is the same in every grid and
+    /// stays put until the particle crosses a boundary.
+    pub fn build_aligned(
+        positions: &[Vector<D>],
+        range: std::ops::Range<usize>,
+        support: f64,
+        periodicity: &Periodicity<D>,
+        anchor: Option<&[f64; D]>,
+    ) -> Result<Self> {
         let slice = &positions[range.clone()];
         let mut lower = [f64::INFINITY; D];
         let mut upper = [f64::NEG_INFINITY; D];
@@ -163,7 +184,14 @@ impl<const D: usize> CellGrid<D> {
             } else if slice.is_empty() {
                 origin[d] = 0.0;
             } else {
-                origin[d] = lower[d] - 1e-9 * support;
+                origin[d] = match anchor {
+                    Some(a) => {
+                        let o = a[d] + ((lower[d] - a[d]) / support).floor() * support;
+                        // Round-off may put the boundary just above the lowest particle.
+                        if o > lower[d] { o - support } else { o }
+                    }
+                    None => lower[d] - 1e-9 * support,
+                };
                 dims[d] = (((upper[d] - origin[d]) / support).floor() as usize + 1).max(1);
             }
         }
@@ -199,6 +227,11 @@ impl<const D: usize> CellGrid<D> {
         Ok(grid)
     }
 
+    /// The lower corner of cell 0 (m).
+    pub fn origin(&self) -> &[f64; D] {
+        &self.origin
+    }
+
     #[inline]
     fn cell_of(&self, x: &Vector<D>) -> [isize; D] {
         let mut c = [0isize; D];
@@ -226,11 +259,26 @@ impl<const D: usize> CellGrid<D> {
     /// by cell.
     #[inline]
     pub fn for_each_candidate(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
+        self.for_each_candidate_run(x, |run| {
+            for &j in run {
+                visit(j as usize);
+            }
+        });
+    }
+
+    /// [`CellGrid::for_each_candidate`] a slice of indices at a time, in the same order: one
+    /// slice per x-row of cells (per cell along a periodic x axis).
+    #[inline]
+    fn for_each_candidate_run(&self, x: &Vector<D>, mut visit: impl FnMut(&[u32])) {
         if self.sorted.is_empty() {
             return;
         }
         if self.periodic[0] {
-            return self.for_each_candidate_by_cell(x, visit);
+            let centre = self.cell_of(x);
+            return self.for_each_cell_around(&centre, 0, |cell| {
+                let c = self.linear(&cell);
+                visit(&self.sorted[self.start[c] as usize..self.start[c + 1] as usize]);
+            });
         }
         let centre = self.cell_of(x);
         let low = (centre[0] - 1).max(0);
@@ -242,13 +290,13 @@ impl<const D: usize> CellGrid<D> {
             cell[0] = low;
             let first = self.linear(&cell);
             let last = first + (high - low) as usize;
-            for &j in &self.sorted[self.start[first] as usize..self.start[last + 1] as usize] {
-                visit(j as usize);
-            }
+            visit(&self.sorted[self.start[first] as usize..self.start[last + 1] as usize]);
         });
     }
 
-    /// [`CellGrid::for_each_candidate`] one cell at a time.
+    /// [`CellGrid::for_each_candidate`] one cell at a time: the order the row slices must
+    /// reproduce (test).
+    #[cfg(test)]
     fn for_each_candidate_by_cell(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
         let centre = self.cell_of(x);
         self.for_each_cell_around(&centre, 0, |cell| {
@@ -428,10 +476,12 @@ impl<const D: usize> Candidates<D> {
         self.index.clear();
         self.coordinates.resize_with(D, Vec::new);
         self.coordinates.iter_mut().for_each(Vec::clear);
-        grid.for_each_candidate(x, |j| {
-            self.index.push(j as u32);
+        // A slice at a time: one capacity check per row instead of D + 1 per candidate
+        // (the per-candidate pushes measured 10 % of a step on the reference scene).
+        grid.for_each_candidate_run(x, |run| {
+            self.index.extend_from_slice(run);
             for (d, c) in self.coordinates.iter_mut().enumerate() {
-                c.push(positions[j][d]);
+                c.extend(run.iter().map(|&j| positions[j as usize][d]));
             }
         });
     }

@@ -303,16 +303,31 @@ impl<const D: usize> Simulation<D> {
         Ok((list, grid))
     }
 
+    /// The lattice every per-step grid is cut on: the fixed walls' grid, which depends on
+    /// the scene alone (so a restored state bins exactly as the original run), or none
+    /// (each grid from its particles' lower bound) in a scene without fixed walls.
+    fn grid_anchor(&self) -> Option<[f64; D]> {
+        self.fixed_grid.as_ref().map(|g| *g.origin())
+    }
+
     fn build_neighbours_into(&self, list: &mut NeighbourList<D>) -> Result<CellGrid<D>> {
         let support = self.kernel.support();
         let periodicity = &self.scene.periodicity;
-        let fluid = CellGrid::build(&self.positions, 0..self.fluid_count, support, periodicity)?;
+        let anchor = self.grid_anchor();
+        let fluid = CellGrid::build_aligned(
+            &self.positions,
+            0..self.fluid_count,
+            support,
+            periodicity,
+            anchor.as_ref(),
+        )?;
         let moving = if self.moving_first < self.positions.len() {
-            Some(CellGrid::build(
+            Some(CellGrid::build_aligned(
                 &self.positions,
                 self.moving_first..self.positions.len(),
                 support,
                 periodicity,
+                anchor.as_ref(),
             )?)
         } else {
             None
@@ -461,11 +476,12 @@ impl<const D: usize> Simulation<D> {
         if self.params.reorder_interval > 0
             && self.steps.is_multiple_of(self.params.reorder_interval as u64)
         {
-            let grid = CellGrid::build(
+            let grid = CellGrid::build_aligned(
                 &self.positions,
                 0..self.fluid_count,
                 self.kernel.support(),
                 &self.scene.periodicity,
+                self.grid_anchor().as_ref(),
             )?;
             self.reorder_fluid(&grid);
         }
