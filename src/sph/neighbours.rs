@@ -144,7 +144,7 @@ impl<const D: usize> CellGrid<D> {
     /// same cell, once per grid. A fluid grid whose origin follows the fluid's lower bound
     /// cuts the cells differently from the wall grid and from one step to the next, so a
     /// run of particles that share a fluid cell straddles wall cells, and the run breaks
-    /// as soon as the fluid moves; measured on the 59k reference scene, 1.35 particles per
+    /// as soon as the fluid moves; measured on the 59k reference scene, 1.6 queries per
     /// gathered set. On one lattice, the cell of a particle is the same in every grid and
     /// stays put until the particle crosses a boundary.
     pub fn build_aligned(
