@@ -841,6 +841,40 @@ mod tests {
     }
 
     #[test]
+    fn grids_on_an_anchor_lattice_find_the_same_pairs_with_shared_cell_boundaries() {
+        // Fluid and walls binned on the walls' lattice: every boundary of the fluid grid is
+        // one of the wall grid's, and the list holds the same pairs (bit for bit, in another
+        // order) as with each grid at its own lower bound.
+        let positions = scattered_3d(3000, 5);
+        let (kernel, p) = (Wendland::<3>::new(0.12), Periodicity::default());
+        let s = kernel.support();
+        let walls = CellGrid::build(&positions, 2000..3000, s, &p).unwrap();
+        let anchored =
+            CellGrid::build_aligned(&positions, 0..2000, s, &p, Some(walls.origin())).unwrap();
+        let own = CellGrid::build(&positions, 0..2000, s, &p).unwrap();
+        for d in 0..3 {
+            let cells = (anchored.origin()[d] - walls.origin()[d]) / s;
+            assert!((cells - cells.round()).abs() < 1e-9, "axis {d}: {cells} cells apart");
+            assert!(anchored.origin()[d] <= own.origin()[d] + 1e-9 * s);
+            assert!(own.origin()[d] - anchored.origin()[d] < s);
+        }
+        let sorted_rows = |fluid: &CellGrid<3>| {
+            let list = NeighbourList::build(&positions, 2000, &[fluid, &walls], &kernel, 1e-3, &p);
+            (0..2000)
+                .map(|i| {
+                    let mut row: Vec<_> = list
+                        .pairs(i)
+                        .map(|k| (list.index[k], list.laplacian[k].to_bits()))
+                        .collect();
+                    row.sort_unstable();
+                    (list.fluid_pairs(i).len(), row)
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(sorted_rows(&anchored), sorted_rows(&own));
+    }
+
+    #[test]
     fn wall_pairs_come_after_fluid_pairs() {
         let positions = scattered(300);
         let kernel = Wendland::<2>::new(0.12);
