@@ -489,7 +489,6 @@ fn spray_speeds(simulation: &Simulation<3>) -> (f64, f64) {
 /// empty list after the colon is the rule alone) run to 0.45 s, with the steps, the largest
 /// fluid speed and the front every 0.05 s from 0.25 s.
 fn jet_probe() {
-    let variants = std::env::var("SCC_JET_VARIANTS").unwrap_or_else(|_| "rule:".to_string());
     let times = [0.25, 0.3, 0.35, 0.4, 0.45];
     println!(
         "| variant | steps at {} s | largest speed (m/s) (alone / with a fluid neighbour) | front (m) | volume error at {} s |",
@@ -498,10 +497,7 @@ fn jet_probe() {
     );
     println!("|---|---|---|---|---|");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    for variant in variants.split(';').filter(|v| !v.trim().is_empty()) {
-        let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
-        let mut params = dfsph_rule_params();
-        set_params(&mut params, set, "SCC_JET_VARIANTS");
+    for (name, set, params) in rule_variant_list("SCC_JET_VARIANTS") {
         let scene = reference_scene_build(Fluid::water(), scc::sph::Body::fixed("box"));
         let (mut steps, mut speeds, mut fronts) = (Vec::new(), Vec::new(), Vec::new());
         let volume_error = pool.install(|| {
@@ -644,20 +640,32 @@ fn dfsph_fluid(simulated: f64) {
 /// (`name:key=value,...;name:...`, keys as `set_params`, an empty list after the colon the
 /// rule alone), in that order, each compared with the first through [`report_pair`].
 fn rule_variants(simulated: f64) {
-    let variants = std::env::var("SCC_RULE_VARIANTS").unwrap_or_else(|_| "rule:".to_string());
     let mut first = None;
-    for variant in variants.split(';').filter(|v| !v.trim().is_empty()) {
-        let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
-        let mut params = dfsph_rule_params();
-        set_params(&mut params, set, "SCC_RULE_VARIANTS");
+    for (name, set, params) in rule_variant_list("SCC_RULE_VARIANTS") {
         let run = reference_scene(simulated, &format!("{name} {set}"), params, true);
         match &first {
-            None => first = Some((name.to_string(), run)),
+            None => first = Some((name, run)),
             Some((base_name, base)) => {
                 report_pair(&format!("{name} against {base_name}"), &run, base, simulated)
             }
         }
     }
+}
+
+/// The variants named in the environment variable `var` (`name:key=value,...;name:...`,
+/// default `rule:`): each name, its settings and DFSPH's rule with them applied.
+fn rule_variant_list(var: &str) -> Vec<(String, String, Params<3>)> {
+    let variants = std::env::var(var).unwrap_or_else(|_| "rule:".to_string());
+    variants
+        .split(';')
+        .filter(|v| !v.trim().is_empty())
+        .map(|variant| {
+            let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
+            let mut params = dfsph_rule_params();
+            set_params(&mut params, set, var);
+            (name.to_string(), set.to_string(), params)
+        })
+        .collect()
 }
 
 /// One line comparing run `run` with the `base` it was run beside: steps, wall-time ratio,

@@ -274,11 +274,7 @@ impl<const D: usize> CellGrid<D> {
             return;
         }
         if self.periodic[0] {
-            let centre = self.cell_of(x);
-            return self.for_each_cell_around(&centre, 0, |cell| {
-                let c = self.linear(&cell);
-                visit(&self.sorted[self.start[c] as usize..self.start[c + 1] as usize]);
-            });
+            return self.for_each_cell_slice(x, visit);
         }
         let centre = self.cell_of(x);
         let low = (centre[0] - 1).max(0);
@@ -294,16 +290,13 @@ impl<const D: usize> CellGrid<D> {
         });
     }
 
-    /// [`CellGrid::for_each_candidate`] one cell at a time: the order the row slices must
-    /// reproduce (test).
-    #[cfg(test)]
-    fn for_each_candidate_by_cell(&self, x: &Vector<D>, mut visit: impl FnMut(usize)) {
+    /// The candidates one slice per cell: the search along a periodic x axis, and the
+    /// order the row slices must reproduce (test).
+    fn for_each_cell_slice(&self, x: &Vector<D>, mut visit: impl FnMut(&[u32])) {
         let centre = self.cell_of(x);
         self.for_each_cell_around(&centre, 0, |cell| {
             let c = self.linear(&cell);
-            for &j in &self.sorted[self.start[c] as usize..self.start[c + 1] as usize] {
-                visit(j as usize);
-            }
+            visit(&self.sorted[self.start[c] as usize..self.start[c + 1] as usize]);
         });
     }
 
@@ -798,7 +791,7 @@ mod tests {
             for x in positions.iter().chain(&outside) {
                 let (mut rows, mut cells) = (Vec::new(), Vec::new());
                 grid.for_each_candidate(x, |j| rows.push(j));
-                grid.for_each_candidate_by_cell(x, |j| cells.push(j));
+                grid.for_each_cell_slice(x, |s| cells.extend(s.iter().map(|&j| j as usize)));
                 assert_eq!(rows, cells, "query {x:?}");
             }
         }
