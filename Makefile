@@ -17,8 +17,8 @@ CTESTS     := $(patsubst tests/c/%.c,target/c/%,$(wildcard tests/c/test_*.c))
 export SCC_LIB := $(CURDIR)/$(LIB)
 export SCC_CBINDGEN := $(CBINDGEN)
 
-.PHONY: all build header check-header demo test test-rust test-c test-python test-importer lint fmu bench clean \
-	validate-fmu memcheck-python
+.PHONY: all build header demo test test-rust test-c test-python test-importer lint fmu bench clean \
+	validate-fmu memcheck-python libclang bare-clone
 
 all: build
 
@@ -55,7 +55,7 @@ test-rust:
 
 target/c/%: tests/c/%.c tests/c/check.h include/scc.h build
 	mkdir -p target/c
-	$(CC) -std=c11 -Wall -Wextra -Werror -pedantic -Iinclude $< \
+	$(CC) -std=c11 -Wall -Wextra -Werror -pedantic -Iinclude -DSCC_DATA_DIR='"$(CURDIR)/data"' $< \
 		-L$(RELEASE) -lscc -lm -Wl,-rpath,$(CURDIR)/$(RELEASE) -o $@
 
 ## The C program against include/scc.h, under valgrind memcheck where available.
@@ -104,14 +104,30 @@ memcheck-python: fmu $(VENV)/.installed $(CBINDGEN)
 ## A second, independent importer: the `fmi` crate (rust-fmi) loads and runs both archives
 ## (tests/importer, its own crate and target dir; its bindgen build needs libclang).
 IMPORTER := target/importer/release/scc-fmu-importer
-test-importer: fmu
-	@if [ -z "$$LIBCLANG_PATH" ] && ! ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/*/libclang-[0-9]*.so* >/dev/null 2>&1; then \
-		echo "installing libclang-dev for the fmi crate's bindgen build"; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev; \
-	fi
+test-importer: fmu libclang
 	cd tests/importer && $(CARGO) fmt --check && \
 		$(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
 	$(IMPORTER) $(FMU2) $(FMU3)
+
+## libclang for the importer's bindgen build: found, or installed with apt-get as root (one line
+## says so first); anyone else is told what to install.
+libclang:
+	@if [ -n "$$LIBCLANG_PATH" ] || ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/*/libclang-[0-9]*.so* >/dev/null 2>&1; then \
+		exit 0; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+		echo "libclang not found: installing libclang-dev with apt-get (needed by the fmi crate's bindgen build)"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null; \
+	else \
+		echo "error: the importer test (tests/importer) needs libclang for bindgen and it was not found." >&2; \
+		echo "  install it, e.g. 'sudo apt-get install libclang-dev' (Debian/Ubuntu), or set LIBCLANG_PATH" >&2; \
+		echo "  to the folder that holds libclang.so." >&2; \
+		exit 1; \
+	fi
+
+## The committed tree alone, as CI checks it: a clone in an empty temporary folder builds and
+## runs a coarse 2D L-box (tools/bare_clone_check.sh).
+bare-clone:
+	bash tools/bare_clone_check.sh
 
 bench: build
 	$(CARGO) bench

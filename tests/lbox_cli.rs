@@ -17,16 +17,14 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn shared(name: &str) -> PathBuf {
-    let dir = std::env::var("SCC_SHARED_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")));
-    dir.join("data").join(name)
+/// A thesis table from the repository's own copy in `data/` (tests/data_drift.rs checks it).
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data")).join(name)
 }
 
 /// The row of `mix` in lbox_c_mixes.csv as (header, value) pairs.
 fn mix_row(mix: &str) -> Vec<(String, String)> {
-    let mut reader = csv::Reader::from_path(shared("lbox_c_mixes.csv")).unwrap();
+    let mut reader = csv::Reader::from_path(data("lbox_c_mixes.csv")).unwrap();
     let headers = reader.headers().unwrap().clone();
     let row = reader.records().map(|r| r.unwrap()).find(|r| &r[0] == mix).unwrap();
     headers.iter().map(str::to_string).zip(row.iter().map(str::to_string)).collect()
@@ -253,7 +251,7 @@ fn aggregates_prints_each_class_beside_tables_7_2_and_7_5() {
     let classes = v["classes"].as_array().unwrap();
     assert_eq!(classes.len(), 4);
     // Table 7.2 for 60C, largest class: the mean of sections A-A and B-B, read from the data.
-    let mut reader = csv::Reader::from_path(shared("aggregate_counts.csv")).unwrap();
+    let mut reader = csv::Reader::from_path(data("aggregate_counts.csv")).unwrap();
     let rows: Vec<csv::StringRecord> = reader
         .records()
         .map(|r| r.unwrap())

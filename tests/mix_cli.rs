@@ -15,11 +15,9 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn shared(name: &str) -> String {
-    let dir = std::env::var("SCC_SHARED_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")));
-    dir.join("data").join(name).to_string_lossy().into_owned()
+/// A thesis table from the repository's own copy in `data/` (tests/data_drift.rs checks it).
+fn data(name: &str) -> String {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data")).join(name).to_string_lossy().into_owned()
 }
 
 #[test]
@@ -64,12 +62,12 @@ fn design_rejects_the_section_4_5_1_lower_limit_mix() {
 
 #[test]
 fn properties_from_a_csv_row_shows_the_thesis_viscosity() {
-    let o = scc(&["mix", "properties", "--csv", &shared("lbox_c_mixes.csv"), "--row", "60C"]);
+    let o = scc(&["mix", "properties", "--csv", &data("lbox_c_mixes.csv"), "--row", "60C"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert!(text.contains("mix 60C") && text.contains("thesis"), "{text}");
     let o =
-        scc(&["--json", "mix", "properties", "--csv", &shared("lbox_c_mixes.csv"), "--row", "60C"]);
+        scc(&["--json", "mix", "properties", "--csv", &data("lbox_c_mixes.csv"), "--row", "60C"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let eta = v["properties"]["plastic_viscosity"].as_f64().unwrap();
     assert!((eta / 9.0 - 1.0).abs() < 0.03, "{eta}");
@@ -146,7 +144,7 @@ fn errors_name_the_argument_and_exit_2() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
     }
-    let o = scc(&["mix", "properties", "--csv", &shared("lbox_c_mixes.csv"), "--row", "99Z"]);
+    let o = scc(&["mix", "properties", "--csv", &data("lbox_c_mixes.csv"), "--row", "99Z"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--row 99Z"));
 }

@@ -1,4 +1,4 @@
-//! The mix-design model against the thesis data in shared/data (read, never retyped):
+//! The mix-design model against the thesis data in data/ (copied from the thesis tables) (read, never retyped):
 //! the six C mixes of Tables 5.1-5.2 and the worked examples of §4.4.1 and §4.5.1.
 
 use std::collections::HashMap;
@@ -8,17 +8,15 @@ use scc::mix::design::{DesignRequest, SolidPhases, design};
 use scc::mix::efnarc::EFNARC_COARSE_MASS;
 use scc::mix::{Densities, Mix, mix_properties, paste_viscosity};
 
-fn shared(name: &str) -> PathBuf {
-    let dir = std::env::var("SCC_SHARED_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")));
-    dir.join("data").join(name)
+/// A thesis table from the repository's own copy in `data/` (tests/data_drift.rs checks it).
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data")).join(name)
 }
 
 type Row = HashMap<String, String>;
 
 fn rows(name: &str) -> Vec<Row> {
-    let mut reader = csv::Reader::from_path(shared(name)).expect("shared data file");
+    let mut reader = csv::Reader::from_path(shared(name)).expect("data file");
     let headers = reader.headers().unwrap().clone();
     reader
         .records()
@@ -210,7 +208,7 @@ fn design_chart_examples_within_1_5_percent_with_the_thesis_verdict() {
             "{name}: {:.2} % vs {thesis_diff} %",
             100.0 * d.viscosity_deviation
         );
-        // The printed viscosities sit ~1 % below an exact Eq. 4.7 (shared/data/README.md).
+        // The printed viscosities sit ~1 % below an exact Eq. 4.7 (data/README.md).
         assert!((100.0 * d.viscosity_deviation - thesis_diff).abs() < 1.5, "{name}");
     }
 }

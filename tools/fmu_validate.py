@@ -1,6 +1,6 @@
 """Validation of the L-box FMU against the six C mixes, through fmpy.
 
-For each mix of shared/data/lbox_c_mixes.csv it runs fmu/SccLBox.fmu with the mix's plastic
+For each mix of data/lbox_c_mixes.csv it runs fmu/SccLBox.fmu with the mix's plastic
 viscosity and density and a yield stress from its slump spread (Roussel & Coussot, through
 the C ABI) or from Table 7.1, until the flow stops or the end time, and writes a table
 (markdown and CSV) and an SVG chart of simulated against measured t200, t400 and H2/H1, with

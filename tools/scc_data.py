@@ -1,8 +1,7 @@
 """What the FMU scripts in tools/ share: the thesis data, libscc through ctypes, the FMU runs.
 
-The measured and simulated L-box values come from shared/data/lbox_c_mixes.csv (Tables 5.4,
-7.1, 7.4); SCC_SHARED_DIR overrides the folder beside the repository, as in
-tests/python/conftest.py. The yield stress of a mix is taken from its slump-flow spread by
+The measured and simulated L-box values come from the repository's data/lbox_c_mixes.csv
+(Tables 5.4, 7.1, 7.4). The yield stress of a mix is taken from its slump-flow spread by
 Roussel & Coussot's formula through the C ABI (`scc_yield_stress_from_slump`), or from the
 thesis's Table 7.1 (an inverse SPH fit, 5-10x larger) when asked.
 """
@@ -13,7 +12,7 @@ import pathlib
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-SHARED = pathlib.Path(os.environ.get("SCC_SHARED_DIR", ROOT.parent / "shared"))
+DATA = ROOT / "data"
 LIB = pathlib.Path(os.environ.get("SCC_LIB", ROOT / "target" / "release" / "libscc.so"))
 FMU2 = pathlib.Path(os.environ.get("SCC_FMU2", ROOT / "fmu" / "SccLBox.fmu"))
 
@@ -26,7 +25,7 @@ YIELD_SOURCES = ("slump", "table")
 
 def c_mixes():
     """The six C mixes of lbox_c_mixes.csv as dicts of strings, in file order."""
-    with open(SHARED / "data" / "lbox_c_mixes.csv", newline="") as f:
+    with open(DATA / "lbox_c_mixes.csv", newline="") as f:
         return list(csv.DictReader(f))
 
 

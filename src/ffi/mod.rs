@@ -1,4 +1,4 @@
-//! The C ABI of libscc (contract: `shared/spec/c-api.md`).
+//! The C ABI of libscc (contract: `docs/contracts/c-api.md`).
 //!
 //! A thin layer: every entry point validates its pointers, converts to Rust types, calls a
 //! physics module and maps [`crate::Error`] onto an [`SccStatus`]. Panics are caught at every

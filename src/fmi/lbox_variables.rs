@@ -227,9 +227,7 @@ mod tests {
 
     #[test]
     fn every_contract_name_of_fmu_md_is_served() {
-        let spec =
-            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/spec/fmu.md"))
-                .expect("shared/spec/fmu.md beside the checkout");
+        let spec = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/contracts/fmu.md"));
         let table = spec.split("## Variables").nth(1).unwrap().split("##").next().unwrap();
         for line in table
             .lines()

@@ -1,4 +1,4 @@
-//! FMI 2.0 and 3.0 Co-Simulation (contract: `shared/spec/fmu.md`).
+//! FMI 2.0 and 3.0 Co-Simulation (contract: `docs/contracts/fmu.md`).
 //!
 //! [`instance`] holds what both versions share — the calling sequence, argument checks,
 //! logging, FMU states — over a [`model::CoSimModel`]; [`fmi2`] and [`fmi3`] are thin C

@@ -7,7 +7,7 @@
 //! density that keeps the mix density by the rule of mixtures,
 //! `rho_mix = sum_k phi_k rho_agg + (1 - sum_k phi_k) rho_mortar`.
 //!
-//! Cross-check against Table 7.3 (`shared/data/aggregate_classes_40c.csv`, V = 12.9 l,
+//! Cross-check against Table 7.3 (`data/aggregate_classes_40c.csv`, V = 12.9 l,
 //! rho_mix = 2302): the mortar density 2173 kg/m^3 and all four assigned volumes follow to
 //! 0.1 %. The thesis writes V_a as `(phi_k V rho_agg / rho_mix) / N_p`, which is the same thing
 //! only with the unrounded N_p — and that is what its numbers use (5097 mm^3 = that expression
@@ -20,7 +20,7 @@ use crate::error::check;
 use crate::{Error, Result};
 
 /// The classes of Table 7.3, read from the thesis data file at build time.
-const CLASSES_CSV: &str = include_str!("../../../shared/data/aggregate_classes_40c.csv");
+const CLASSES_CSV: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/aggregate_classes_40c.csv"));
 
 /// One size range of coarse aggregate tracked as discrete particles.
 #[derive(Debug, Clone, PartialEq)]

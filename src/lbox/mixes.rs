@@ -1,5 +1,5 @@
 //! The six C mixes of the thesis with their L-box data (thesis Tables 5.1, 5.3, 5.4, 7.1,
-//! 7.4; `shared/data/lbox_c_mixes.csv`), compiled in so that `scc lbox run --mix 60C` needs no
+//! 7.4; `data/lbox_c_mixes.csv`), compiled in so that `scc lbox run --mix 60C` needs no
 //! data file.
 //!
 //! The yield stress of a run comes from one of two sources ([`YieldSource`]): the mix's
@@ -12,7 +12,7 @@ use crate::{Error, Result};
 
 /// The C-mix table as shipped with the project.
 const C_MIXES_CSV: &str =
-    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/lbox_c_mixes.csv"));
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/lbox_c_mixes.csv"));
 
 /// One C mix: proportions (kg/m^3), rheology, and the measured and simulated L-box results.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

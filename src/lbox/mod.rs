@@ -1,6 +1,6 @@
 //! The L-box test of EN 12350-10 / EFNARC as simulated in thesis Chapter 7.
 //!
-//! The scene and its measurements are defined in `shared/spec/lbox.md`. This module holds the
+//! The scene and its measurements are defined in `docs/contracts/lbox.md`. This module holds the
 //! parts that do not depend on the flow solver: the apparatus geometry and bar layouts
 //! ([`geometry`]), the gate motion ([`gate`]), the coarse-aggregate classes of §7.4.2
 //! ([`aggregates`]), and the measurements a technician takes — flow front, t200/t400, H1, H2,

@@ -17,7 +17,7 @@ use crate::{Error, Result};
 
 /// The section counts of Tables 7.2 and 7.5 as shipped with the project.
 const AGGREGATE_COUNTS_CSV: &str =
-    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/aggregate_counts.csv"));
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/aggregate_counts.csv"));
 
 /// `base` with the rheology of `mix` (yield stress from `source`).
 pub fn mix_config(mix: &CMix, source: YieldSource, base: &LboxConfig) -> Result<LboxConfig> {

@@ -5,7 +5,7 @@
 //! (Einstein's Eq. 4.5 with `[eta] = 1`). Eq. 4.7 uses the paste + air column, so that is what
 //! [`paste_viscosity`] returns; [`paste_viscosity_without_air`] gives the other column.
 //!
-//! The numbers are read from `shared/data/paste_viscosity.csv` at compile time and parsed once,
+//! The numbers are read from `data/paste_viscosity.csv` at compile time and parsed once,
 //! so they cannot drift from the transcribed table.
 //!
 //! Between table points the viscosity is interpolated **piecewise linearly in w/cm**. The table
@@ -22,7 +22,7 @@ use crate::{Error, Result};
 
 /// Table 4.2 as transcribed, compiled into the library.
 const TABLE_4_2_CSV: &str =
-    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/paste_viscosity.csv"));
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/paste_viscosity.csv"));
 
 /// One row of Table 4.2.
 #[derive(Debug, Clone, Copy, PartialEq)]

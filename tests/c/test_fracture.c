@@ -1,5 +1,5 @@
 /* Fracture mechanics through the C ABI (thesis Ch. 6, App. C-E): Table 6.4 from the Table 6.3
- * means read from shared/data, the hinge load and its inverse fit, and the error statuses. */
+ * means read from data/, the hinge load and its inverse fit, and the error statuses. */
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
@@ -11,11 +11,13 @@ static char header[MAX_COLS][40];
 static double table[MAX_ROWS][MAX_COLS];
 static int n_cols = 0, n_rows = 0;
 
-/* Reads shared/data/fracture_c_mixes.csv (numeric cells; the mix name column reads as 0). */
+/* Reads the repository's data/fracture_c_mixes.csv (numeric cells; the mix name column reads
+ * as 0). SCC_DATA_DIR is the repository's data/ folder, defined by the Makefile. */
+#ifndef SCC_DATA_DIR
+#define SCC_DATA_DIR "data"
+#endif
 static int read_table(void) {
-  const char *dir = getenv("SCC_SHARED_DIR");
-  char path[512];
-  snprintf(path, sizeof path, "%s/data/fracture_c_mixes.csv", dir ? dir : "../shared");
+  const char *path = SCC_DATA_DIR "/fracture_c_mixes.csv";
   FILE *f = fopen(path, "r");
   if (!f) return 0;
   char line[2048];

@@ -3,12 +3,9 @@
 
 use std::collections::HashMap;
 
-/// Path of a CSV in shared/data (honours SCC_SHARED_DIR as conftest.py does).
-pub fn shared_csv(name: &str) -> String {
-    match std::env::var("SCC_SHARED_DIR") {
-        Ok(dir) => format!("{dir}/data/{name}"),
-        Err(_) => format!("{}/../shared/data/{name}", env!("CARGO_MANIFEST_DIR")),
-    }
+/// Path of a thesis table in the repository's own `data/` (tests/data_drift.rs checks the copy).
+pub fn data_csv(name: &str) -> String {
+    format!("{}/data/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// One row of fracture_c_mixes.csv (Tables 6.1-6.6).
@@ -31,7 +28,7 @@ impl Mix {
 }
 
 pub fn c_mixes() -> Vec<Mix> {
-    let mut reader = csv::Reader::from_path(shared_csv("fracture_c_mixes.csv")).unwrap();
+    let mut reader = csv::Reader::from_path(data_csv("fracture_c_mixes.csv")).unwrap();
     let headers = reader.headers().unwrap().clone();
     reader
         .records()

@@ -7,7 +7,7 @@ import pathlib
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SHARED = pathlib.Path(os.environ.get("SCC_SHARED_DIR", ROOT.parent / "shared"))
+DATA = ROOT / "data"  # the repository's copy of the thesis tables (tests/data_drift.rs)
 
 SCC_OK, SCC_INVALID_ARGUMENT, SCC_OUT_OF_RANGE, SCC_NOT_CONVERGED, SCC_INTERNAL_ERROR = range(5)
 
@@ -30,8 +30,8 @@ def last_error(lib) -> str:
 
 
 def read_table(name):
-    """Rows of a thesis table in shared/data as dicts of strings."""
-    with open(SHARED / "data" / name, newline="") as f:
+    """Rows of a thesis table in data/ as dicts of strings."""
+    with open(DATA / name, newline="") as f:
         return list(csv.DictReader(f))
 
 

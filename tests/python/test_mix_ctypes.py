@@ -1,4 +1,4 @@
-"""Mix design through ctypes (thesis Ch. 4), against the shared thesis tables."""
+"""Mix design through ctypes (thesis Ch. 4), against the thesis tables in data/."""
 import ctypes
 import math
 

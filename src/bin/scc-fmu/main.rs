@@ -53,7 +53,7 @@ fn documentation(desc: &description::ModelDescription) -> String {
          changes take effect at the next communication point, so outputs read at t(k+1) reflect\n\
          inputs set at t(k). Invalid values are refused with an error status and a logged message.</p>\n\
          <table border=\"1\"><tr><th>variable</th><th>causality</th><th>unit</th><th>start</th></tr>\n{rows}</table>\n\
-         <p>Built by libscc (Rust). Measurements follow shared/spec/lbox.md.</p></body></html>\n",
+         <p>Built by libscc (Rust). Measurements follow docs/contracts/lbox.md.</p></body></html>\n",
         id = desc.model_identifier,
         ver = desc.fmi_version
     )

@@ -23,7 +23,7 @@ const DENSITY_UNITS: &[(&str, f64)] = &[("kg/m3", 1.0), ("kg/m^3", 1.0)];
 
 /// The §4.4.1 and §4.5.1 worked examples, compiled in to print the thesis beside a matching run.
 const EXAMPLES_CSV: &str =
-    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/mix_design_examples.csv"));
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/mix_design_examples.csv"));
 
 fn stress(s: &str) -> Result<f64, String> {
     parse_quantity(s, STRESS_UNITS)
