@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Each copied folder of the repository and the folder of the reference it copies.
-const COPIES: [(&str, &str, &str); 2] =
-    [("data", "data", "csv"), ("docs/contracts", "spec", "md")];
+const COPIES: [(&str, &str, &str); 2] = [("data", "data", "csv"), ("docs/contracts", "spec", "md")];
 
 fn reference_dir() -> PathBuf {
     std::env::var_os("SCC_REFERENCE_DIR")

@@ -17,7 +17,10 @@ fn stderr(o: &Output) -> String {
 
 /// A thesis table from the repository's own copy in `data/` (tests/data_drift.rs checks it).
 fn data(name: &str) -> String {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data")).join(name).to_string_lossy().into_owned()
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
 }
 
 #[test]

@@ -26,5 +26,6 @@ front, t200 = r["result"]["flow_front"], r["result"]["t200"]
 assert r["mix"] == "60C" and r["particles"] > 50, r
 assert 0.2 < front < 0.8, f"the front after 1 s at {front} m is not in the channel"
 assert 0 < t200 < 1, f"t200 {t200} s not reached within 1 s"
-print(f"bare-clone: {r[\"particles\"]} particles, front {1e3 * front:.0f} mm and t200 {t200:.2f} s after 1 s: ok")
+n = r["particles"]
+print(f"bare-clone: {n} particles, front {1e3 * front:.0f} mm and t200 {t200:.2f} s after 1 s: ok")
 '

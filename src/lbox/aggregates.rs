@@ -20,7 +20,8 @@ use crate::error::check;
 use crate::{Error, Result};
 
 /// The classes of Table 7.3, read from the thesis data file at build time.
-const CLASSES_CSV: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/aggregate_classes_40c.csv"));
+const CLASSES_CSV: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/aggregate_classes_40c.csv"));
 
 /// One size range of coarse aggregate tracked as discrete particles.
 #[derive(Debug, Clone, PartialEq)]
