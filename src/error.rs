@@ -13,15 +13,20 @@ pub enum Error {
     InvalidArgument(String),
     /// A valid number outside the range where the model is valid (e.g. w/cm outside Table 4.2).
     OutOfRange(String),
-    /// An iterative method did not reach its tolerance.
+    /// An iterative method did not reach its tolerance, or a simulation became unstable.
     NotConverged(String),
+    /// A long computation stopped by its caller: a cancel flag or a wall-time or step budget.
+    Cancelled(String),
 }
 
 impl Error {
     /// The human-readable message, without the kind.
     pub fn message(&self) -> &str {
         match self {
-            Error::InvalidArgument(m) | Error::OutOfRange(m) | Error::NotConverged(m) => m,
+            Error::InvalidArgument(m)
+            | Error::OutOfRange(m)
+            | Error::NotConverged(m)
+            | Error::Cancelled(m) => m,
         }
     }
 }
@@ -32,6 +37,7 @@ impl fmt::Display for Error {
             Error::InvalidArgument(_) => "invalid argument",
             Error::OutOfRange(_) => "out of range",
             Error::NotConverged(_) => "not converged",
+            Error::Cancelled(_) => "cancelled",
         };
         write!(f, "{kind}: {}", self.message())
     }

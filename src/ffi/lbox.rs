@@ -2,14 +2,26 @@
 //!
 //! An opaque `SccLbox` handle is made from an `SccLboxConfig` filled by
 //! `scc_lbox_config_default` and edited by the caller, advanced with `scc_lbox_advance` and
-//! read with `scc_lbox_observe`. A handle is used by one thread at a time; distinct handles are
-//! independent. `scc_lbox_free` is NULL-safe.
+//! read with `scc_lbox_observe`. Distinct handles are independent. `scc_lbox_free` is
+//! NULL-safe.
+//!
+//! **Handles are not addresses.** An `SccLbox *` is a number from a table of live runs, never
+//! reused: a handle already freed, or any pointer this library did not hand out, is refused
+//! with SCC_INVALID_ARGUMENT instead of being dereferenced (an allocator that reuses a freed
+//! run's address cannot make a stale handle valid again). Each run has its own lock, so
+//! concurrent calls on one handle are serialised rather than racing, and
+//! `scc_lbox_cancel` reaches a run while another thread is advancing it.
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, LazyLock, Mutex, MutexGuard};
+use std::time::Duration;
 
 use super::{SccStatus, guard, input, output, write};
-use crate::lbox::config::{LboxConfig, LboxObservation};
+use crate::lbox::config::{DEFAULT_MAX_PARTICLES, LboxConfig, LboxObservation};
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::lbox::simulation::Lbox;
+use crate::lbox::simulation::{Lbox, RunControl};
 use crate::{Error, Result};
 
 /// Configuration of an L-box run. SI units. Fill with `scc_lbox_config_default`.
@@ -60,6 +72,10 @@ pub struct SccLboxConfig {
     pub gate_profile: i32,
     /// 1: stop stepping once the flow is at rest (time still advances); 0: step to the end.
     pub stop_when_at_rest: i32,
+    /// Most particles (fluid and walls) the run may make (2,000,000, about 9 GB in 3D; 0: that
+    /// default). A spacing that needs more is refused by `scc_lbox_new` with
+    /// SCC_OUT_OF_RANGE and the estimate, before anything is allocated.
+    pub max_particles: u32,
 }
 
 /// What an L-box run reports (lbox.md "Outputs").
@@ -92,8 +108,50 @@ pub struct SccLboxObservation {
     pub volume_error: f64,
 }
 
-/// An L-box simulation (opaque).
-pub struct SccLbox(Lbox);
+/// An L-box simulation (opaque: a handle, never dereferenced by the caller).
+pub struct SccLbox {
+    _private: [u8; 0],
+}
+
+/// One live run behind a handle.
+struct Run {
+    lbox: Mutex<Lbox>,
+    cancel: Arc<AtomicBool>,
+}
+
+/// The live runs by handle number. Numbers are never reused.
+static RUNS: LazyLock<Mutex<HashMap<usize, Arc<Run>>>> = LazyLock::new(Mutex::default);
+static NEXT_HANDLE: AtomicUsize = AtomicUsize::new(1);
+
+fn runs() -> MutexGuard<'static, HashMap<usize, Arc<Run>>> {
+    // The table is only ever inserted into and removed from; a panic elsewhere cannot leave
+    // it half changed, so a poisoned lock is still a sound table.
+    RUNS.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// The run behind `handle`, if it is live.
+fn run_of(handle: *const SccLbox) -> Result<Arc<Run>> {
+    if handle.is_null() {
+        return Err(Error::InvalidArgument("lbox is NULL".into()));
+    }
+    runs().get(&(handle as usize)).cloned().ok_or_else(|| {
+        Error::InvalidArgument(format!(
+            "lbox {handle:p} is not a live handle of this library (freed, or never made by \
+             scc_lbox_new)"
+        ))
+    })
+}
+
+/// Locks a run. A run whose lock was poisoned was interrupted by an internal error halfway
+/// through a call and is refused from then on: free it.
+fn lock(run: &Run) -> Result<MutexGuard<'_, Lbox>> {
+    run.lbox.lock().map_err(|_| {
+        Error::NotConverged(
+            "this run was interrupted by an internal error and its state is unknown: free it"
+                .into(),
+        )
+    })
+}
 
 impl From<&LboxConfig> for SccLboxConfig {
     fn from(c: &LboxConfig) -> Self {
@@ -124,6 +182,7 @@ impl From<&LboxConfig> for SccLboxConfig {
                 LiftProfile::Smooth => 1,
             },
             stop_when_at_rest: c.stop_when_at_rest as i32,
+            max_particles: u32::try_from(c.max_particles).unwrap_or(u32::MAX),
         }
     }
 }
@@ -185,6 +244,10 @@ impl TryFrom<&SccLboxConfig> for LboxConfig {
             seed: c.seed as u64,
             end_time: c.end_time,
             stop_when_at_rest: flag("stop_when_at_rest", c.stop_when_at_rest)?,
+            max_particles: match c.max_particles {
+                0 => DEFAULT_MAX_PARTICLES,
+                n => n as usize,
+            },
         };
         config.validate()?;
         Ok(config)
@@ -224,7 +287,9 @@ pub extern "C" fn scc_lbox_config_default(out: *mut SccLboxConfig) {
 
 /// Creates a simulation from `config` (validated field by field) into `*out`.
 /// Returns SCC_INVALID_ARGUMENT for NULL or non-physical values, SCC_OUT_OF_RANGE for a
-/// particle spacing too coarse for the apparatus.
+/// particle spacing too coarse for the apparatus, or so fine that the run would make more than
+/// `max_particles` particles (the message gives the estimate of particles and memory), or for a
+/// gate lift time in (0, 0.05) s. Nothing is allocated for a refused configuration.
 ///
 /// # Safety
 /// `config` must be NULL or point to an `SccLboxConfig`; `out` NULL or writable.
@@ -237,59 +302,115 @@ pub unsafe extern "C" fn scc_lbox_new(
         // SAFETY: NULL or valid per the contract.
         let config = LboxConfig::try_from(unsafe { input(config, "config") }?)?;
         let out = output(out, "out")?;
-        let run = Lbox::new(config)?;
+        let mut lbox = Lbox::new(config)?;
+        let cancel = Arc::new(AtomicBool::new(false));
+        lbox.set_control(RunControl { cancel: Some(cancel.clone()), ..RunControl::default() });
+        // The tag in the low bits keeps handles apart from small integers, aligned addresses
+        // and the FMU's state numbers.
+        let handle = (NEXT_HANDLE.fetch_add(1, Ordering::Relaxed) << 12) | 0x1B0;
+        runs().insert(handle, Arc::new(Run { lbox: Mutex::new(lbox), cancel }));
         // SAFETY: non-NULL, writable per the contract.
-        unsafe { write(out, Box::into_raw(Box::new(SccLbox(run)))) };
+        unsafe { write(out, handle as *mut SccLbox) };
         Ok(())
     })
 }
 
-/// Frees a simulation (NULL-safe).
+/// Frees a simulation. NULL is ignored; a handle that is not live (already freed, or not
+/// made by `scc_lbox_new`) is ignored too and described by `scc_last_error`. A run another
+/// thread is advancing is freed when that call returns.
 ///
 /// # Safety
-/// `lbox` must be NULL or a handle from `scc_lbox_new`, not used afterwards.
+/// Any value may be passed; only live handles are acted on.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn scc_lbox_free(lbox: *mut SccLbox) {
     let _ = guard("scc_lbox_free", || {
-        if !lbox.is_null() {
-            // SAFETY: created by Box::into_raw in scc_lbox_new.
-            drop(unsafe { Box::from_raw(lbox) });
+        if lbox.is_null() {
+            return Ok(());
         }
-        Ok(())
+        match runs().remove(&(lbox as usize)) {
+            Some(_) => Ok(()),
+            None => Err(Error::InvalidArgument(format!(
+                "lbox {lbox:p} is not a live handle (already freed?): nothing freed"
+            ))),
+        }
     });
 }
 
-/// Advances the simulation to time `t_end` (s). A blow-up returns SCC_NOT_CONVERGED and leaves
-/// the last valid state; the handle can still be observed and freed.
+/// Advances the simulation to time `t_end` (s). All or nothing: on any failure the run is
+/// exactly as it was before the call (observation and saved state alike). A blow-up returns
+/// SCC_NOT_CONVERGED; `t_end` before the current time SCC_INVALID_ARGUMENT (equal to it does
+/// nothing); a call stopped by `scc_lbox_cancel` or by a budget of `scc_lbox_set_budget`
+/// returns SCC_CANCELLED. A communication step shorter than the solver's minimum step (1e-8 s)
+/// is not an error: the particles catch up in the next call.
 ///
 /// # Safety
-/// `lbox` must be NULL or a live handle.
+/// Any value may be passed as `lbox`; only live handles are acted on.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn scc_lbox_advance(lbox: *mut SccLbox, t_end: f64) -> SccStatus {
     guard("scc_lbox_advance", || {
-        // SAFETY: NULL or a live handle per the contract.
-        let run = unsafe { lbox.as_mut() }
-            .ok_or_else(|| Error::InvalidArgument("lbox is NULL".into()))?;
-        crate::error::check::finite("t_end", t_end)?;
-        run.0.advance(t_end, |_| {})
+        let run = run_of(lbox)?;
+        let mut lbox = lock(&run)?;
+        lbox.advance(t_end, |_| {})
+    })
+}
+
+/// Cancels the `scc_lbox_advance` running on `lbox` in another thread (or, if none is
+/// running, the next one): it returns SCC_CANCELLED within one solver step and leaves the run
+/// as it was before that call. The one call that may be made while another thread uses the
+/// handle.
+///
+/// # Safety
+/// Any value may be passed; only live handles are acted on.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn scc_lbox_cancel(lbox: *const SccLbox) -> SccStatus {
+    guard("scc_lbox_cancel", || {
+        run_of(lbox)?.cancel.store(true, Ordering::Release);
+        Ok(())
+    })
+}
+
+/// Limits every later `scc_lbox_advance` call on `lbox`: at most `max_wall_time` seconds of
+/// wall-clock time and `max_steps` solver steps per call (0 for either: no limit, the
+/// default). A call over budget returns SCC_CANCELLED and leaves the run as before it.
+///
+/// # Safety
+/// Any value may be passed as `lbox`; only live handles are acted on.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn scc_lbox_set_budget(
+    lbox: *mut SccLbox,
+    max_wall_time: f64,
+    max_steps: u64,
+) -> SccStatus {
+    guard("scc_lbox_set_budget", || {
+        crate::error::check::non_negative("max_wall_time", max_wall_time)?;
+        let wall = Duration::try_from_secs_f64(max_wall_time)
+            .map_err(|e| Error::OutOfRange(format!("max_wall_time {max_wall_time} s: {e}")))?;
+        let run = run_of(lbox)?;
+        let mut lbox = lock(&run)?;
+        lbox.set_control(RunControl {
+            cancel: Some(run.cancel.clone()),
+            max_wall_time: (max_wall_time > 0.0).then_some(wall),
+            max_steps: (max_steps > 0).then_some(max_steps),
+        });
+        Ok(())
     })
 }
 
 /// Writes the latest measurements to `*out`.
 ///
 /// # Safety
-/// `lbox` must be NULL or a live handle; `out` NULL or writable.
+/// Any value may be passed as `lbox`; only live handles are acted on. `out` NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn scc_lbox_observe(
     lbox: *const SccLbox,
     out: *mut SccLboxObservation,
 ) -> SccStatus {
     guard("scc_lbox_observe", || {
-        // SAFETY: NULL or a live handle per the contract.
-        let run = unsafe { input(lbox, "lbox") }?;
+        let run = run_of(lbox)?;
         let out = output(out, "out")?;
+        let observation = SccLboxObservation::from(lock(&run)?.observe());
         // SAFETY: non-NULL, writable per the contract.
-        unsafe { write(out, SccLboxObservation::from(run.0.observe())) };
+        unsafe { write(out, observation) };
         Ok(())
     })
 }

@@ -30,6 +30,9 @@ pub enum SccStatus {
     SCC_NOT_CONVERGED = 3,
     /// A caught internal failure (a bug in libscc); never unwinds into C.
     SCC_INTERNAL_ERROR = 4,
+    /// A long call stopped by its caller (`scc_lbox_cancel`, or a budget of
+    /// `scc_lbox_set_budget`); the state is as it was before the call.
+    SCC_CANCELLED = 5,
 }
 
 impl From<&Error> for SccStatus {
@@ -38,6 +41,7 @@ impl From<&Error> for SccStatus {
             Error::InvalidArgument(_) => SccStatus::SCC_INVALID_ARGUMENT,
             Error::OutOfRange(_) => SccStatus::SCC_OUT_OF_RANGE,
             Error::NotConverged(_) => SccStatus::SCC_NOT_CONVERGED,
+            Error::Cancelled(_) => SccStatus::SCC_CANCELLED,
         }
     }
 }

@@ -2,8 +2,11 @@
 //! C strings and arrays, and the getters/setters common to both versions. Both standards
 //! number their statuses alike (OK 0 ... Fatal 4), so one `c_int` status serves both.
 
+use std::cell::UnsafeCell;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::instance::{Instance, Status};
 use super::model::{Value, VarType};
@@ -23,6 +26,14 @@ pub fn guarded(call: &str, body: impl FnOnce() -> CStatus) -> CStatus {
     })
 }
 
+/// What the importer's instance pointer points to: the instance, and its cancel flag apart
+/// from it, so that `fmi2CancelStep` from another thread can raise the flag while `fmi2DoStep`
+/// holds the instance (the only call FMI allows to overlap another on one instance).
+pub struct Handle {
+    cancel: Arc<AtomicBool>,
+    instance: UnsafeCell<Instance>,
+}
+
 /// Runs `body` on the instance behind `c`; NULL is an error.
 pub fn with_instance(
     call: &str,
@@ -31,9 +42,27 @@ pub fn with_instance(
 ) -> CStatus {
     guarded(call, || {
         // SAFETY: FMI requires `c` to be NULL or an instance this library created and has not
-        // freed; NULL is handled.
-        match unsafe { c.cast::<Instance>().as_mut() } {
-            Some(inst) => body(inst) as CStatus,
+        // freed, and calls on one instance not to overlap (but for the cancel flag, which is
+        // outside the cell); NULL is handled.
+        match unsafe { c.cast::<Handle>().as_ref() } {
+            Some(handle) => body(unsafe { &mut *handle.instance.get() }) as CStatus,
+            None => {
+                eprintln!("libscc {call}: NULL instance");
+                ERROR
+            }
+        }
+    })
+}
+
+/// Raises the cancel flag of the instance behind `c` without touching the instance.
+pub fn cancel(call: &str, c: *mut c_void) -> CStatus {
+    guarded(call, || {
+        // SAFETY: as in `with_instance`; only the flag, an atomic, is accessed.
+        match unsafe { c.cast::<Handle>().as_ref() } {
+            Some(handle) => {
+                handle.cancel.store(true, Ordering::Release);
+                Status::Ok as CStatus
+            }
             None => {
                 eprintln!("libscc {call}: NULL instance");
                 ERROR
@@ -43,8 +72,10 @@ pub fn with_instance(
 }
 
 /// Boxes an instance for the importer.
-pub fn into_handle(inst: Instance) -> *mut c_void {
-    Box::into_raw(Box::new(inst)).cast()
+pub fn into_handle(mut inst: Instance) -> *mut c_void {
+    let cancel = Arc::new(AtomicBool::new(false));
+    inst.attach_cancel(cancel.clone());
+    Box::into_raw(Box::new(Handle { cancel, instance: UnsafeCell::new(inst) })).cast()
 }
 
 /// Frees a handle from [`into_handle`] (NULL-safe).
@@ -55,7 +86,7 @@ pub unsafe fn free_handle(c: *mut c_void) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         if !c.is_null() {
             // SAFETY: created by Box::into_raw in into_handle.
-            drop(unsafe { Box::from_raw(c.cast::<Instance>()) });
+            drop(unsafe { Box::from_raw(c.cast::<Handle>()) });
         }
     }));
 }
@@ -172,10 +203,10 @@ pub fn boolean(v: Value) -> bool {
 }
 
 /// The FMU-state functions, identical in FMI 2 and FMI 3 but for their names. A state is a
-/// boxed [`SavedState`] behind the importer's opaque pointer, registered with the instance
+/// [`SavedState`] behind the importer's opaque pointer, a number registered with the instance
 /// that made it ([`StateRegistry`](crate::fmi::instance::StateRegistry)): a pointer the
-/// instance did not hand out is refused, and states the importer never frees are freed
-/// with the instance.
+/// instance did not hand out, or has freed, is refused, and states the importer never frees
+/// are freed with the instance.
 pub mod state {
     use super::*;
     use crate::fmi::instance::SavedState;
@@ -198,14 +229,14 @@ pub mod state {
         }
         // SAFETY: `state` is non-NULL and writable per the contract.
         let current = unsafe { *state };
-        if !current.is_null() && unsafe { inst.states.lookup(current) }.is_none() {
+        if !current.is_null() && !inst.states.contains(current) {
             return inst.error(FOREIGN);
         }
         match make(inst) {
             Ok(saved) => {
-                // SAFETY: `current` is NULL or a live state of this instance.
-                match unsafe { inst.states.lookup(current) } {
+                match inst.states.lookup(current) {
                     Some(existing) => *existing = saved,
+                    // SAFETY: `state` is non-NULL and writable per the contract.
                     None => unsafe { *state = inst.states.adopt(saved) },
                 }
                 Status::Ok
@@ -234,9 +265,12 @@ pub mod state {
             if state.is_null() {
                 return inst.error("FMUstate is NULL");
             }
-            // SAFETY: a live state of this instance; nothing frees it during the call.
-            match unsafe { inst.states.lookup(state) } {
-                Some(saved) => inst.set_state(saved),
+            match inst.states.take(state) {
+                Some(saved) => {
+                    let status = inst.set_state(&saved);
+                    inst.states.put_back(state, saved);
+                    status
+                }
                 None => inst.error(FOREIGN),
             }
         })
@@ -279,10 +313,10 @@ pub mod state {
             if state.is_null() || size.is_null() {
                 return inst.error("FMUstate or size is NULL");
             }
-            // SAFETY: a live state of this instance.
-            match unsafe { inst.states.lookup(state) } {
+            match inst.states.take(state) {
                 Some(saved) => {
-                    let bytes = inst.serialize(saved).len();
+                    let bytes = inst.serialize(&saved).len();
+                    inst.states.put_back(state, saved);
                     // SAFETY: `size` is non-NULL and writable per the contract.
                     unsafe { size.write(bytes) };
                     Status::Ok
@@ -307,11 +341,11 @@ pub mod state {
             if state.is_null() {
                 return inst.error("FMUstate is NULL");
             }
-            // SAFETY: a live state of this instance.
-            let Some(saved) = (unsafe { inst.states.lookup(state) }) else {
+            let Some(saved) = inst.states.take(state) else {
                 return inst.error(FOREIGN);
             };
-            let bytes = inst.serialize(saved);
+            let bytes = inst.serialize(&saved);
+            inst.states.put_back(state, saved);
             if out.is_null() || size < bytes.len() {
                 return inst.error(&format!(
                     "buffer of {size} bytes is too small for {} bytes",

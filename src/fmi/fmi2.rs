@@ -462,12 +462,13 @@ pub extern "C" fn fmi2DoStep(
     })
 }
 
-/// Steps are synchronous: there is nothing to cancel.
+/// Cancels the `fmi2DoStep` another thread is running on this instance (or the next one, if
+/// none is running): it returns fmi2Discard within one solver step with the state as before
+/// it (fmi2LastSuccessfulTime is the step's start), and the master may step again. Steps are
+/// synchronous (canRunAsynchronuously="false"), so FMI 2 names no other use of this call.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    with_instance("fmi2CancelStep", c, |inst| {
-        inst.error("fmi2CancelStep: steps are synchronous (canRunAsynchronuously=false)")
-    })
+    cabi::cancel("fmi2CancelStep", c)
 }
 
 const FMI2_DO_STEP_STATUS: c_int = 0;
@@ -660,7 +661,8 @@ mod tests {
         let mut terminated = 1;
         assert_eq!(unsafe { fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated) }, 0);
         assert_eq!(terminated, 0);
-        assert_eq!(fmi2CancelStep(c), FMI2_ERROR);
+        assert_eq!(fmi2CancelStep(c), 0, "raises the flag (the exact model's steps are short)");
+        assert_eq!(fmi2CancelStep(std::ptr::null_mut()), FMI2_ERROR);
 
         unsafe {
             assert_eq!(fmi2FreeFMUstate(c, &mut state), 0);
@@ -694,8 +696,12 @@ mod tests {
             assert_eq!(fmi2GetFMUstate(c, &mut bogus), FMI2_ERROR, "never dereferenced");
             assert_eq!(fmi2FreeFMUstate(c, &mut alias), 0);
             assert_eq!(fmi2SetFMUstate(c, state), FMI2_ERROR, "already freed");
-            let inst = c.cast::<Instance>().as_ref().unwrap();
-            assert_eq!(inst.states.len(), 1, "`kept` is still live");
+            let mut live = 0;
+            cabi::with_instance("test", c, |inst| {
+                live = inst.states.len();
+                Status::Ok
+            });
+            assert_eq!(live, 1, "`kept` is still live");
             // fmi2FreeInstance frees `kept` too (valgrind runs of the C and Python suites
             // would report it as lost otherwise).
             fmi2FreeInstance(c);

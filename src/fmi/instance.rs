@@ -5,7 +5,8 @@
 //! call is allowed in, value references, variable types and causalities, step times, and the
 //! bytes of a serialised state. Each refusal returns [`Status::Error`] and logs why.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::model::{Causality, CoSimModel, StepFailure, Value, VarType, Variable};
 
@@ -59,44 +60,56 @@ pub struct SavedState {
     terminated: bool,
 }
 
-/// The FMU states an instance has handed out and the importer has not yet freed, boxed behind
-/// the importer's opaque pointers. fmi2FreeInstance "frees all the allocated memory ... that
+/// The FMU states an instance has handed out and the importer has not yet freed, behind the
+/// importer's opaque pointers. fmi2FreeInstance "frees all the allocated memory ... that
 /// [has] been allocated by the functions of the FMU interface" (FMI 2.0.4 §2.1.5; FMI 3.0
-/// fmi3FreeInstance alike), so the states still live are freed with the instance; and a
-/// pointer that is not one of them is refused instead of dereferenced.
+/// fmi3FreeInstance alike), so the states still live are freed with the instance.
+///
+/// The pointer an importer holds is a number, not an address: numbers come from one counter
+/// for the whole library and are never reused, so a freed state's pointer stays refused even
+/// when the allocator hands its memory to a new state, and a state of another instance is
+/// refused too. Nothing the importer passes is ever dereferenced.
 #[derive(Default)]
 pub struct StateRegistry {
-    live: HashSet<usize>,
+    live: HashMap<usize, Box<SavedState>>,
 }
 
+static NEXT_STATE: AtomicUsize = AtomicUsize::new(1);
+
 impl StateRegistry {
-    /// Boxes `saved` and returns the opaque pointer the importer keeps.
+    /// Keeps `saved` and returns the opaque pointer the importer holds.
     pub fn adopt(&mut self, saved: SavedState) -> *mut std::ffi::c_void {
-        let pointer = Box::into_raw(Box::new(saved));
-        self.live.insert(pointer as usize);
-        pointer.cast()
+        // A tag in the low bits keeps the numbers apart from small integers and aligned
+        // addresses an importer might pass by mistake.
+        let id = (NEXT_STATE.fetch_add(1, Ordering::Relaxed) << 12) | 0x5CC;
+        self.live.insert(id, Box::new(saved));
+        id as *mut std::ffi::c_void
     }
 
     /// The state behind `pointer` if this registry handed it out and it is not yet freed.
-    ///
-    /// # Safety
-    /// The reference must not outlive a later `release` of the same pointer or the registry.
-    pub unsafe fn lookup<'a>(&self, pointer: *mut std::ffi::c_void) -> Option<&'a mut SavedState> {
-        if pointer.is_null() || !self.live.contains(&(pointer as usize)) {
-            return None;
-        }
-        // SAFETY: a live pointer from `adopt` (Box::into_raw), not freed since.
-        Some(unsafe { &mut *pointer.cast::<SavedState>() })
+    pub fn lookup(&mut self, pointer: *mut std::ffi::c_void) -> Option<&mut SavedState> {
+        self.live.get_mut(&(pointer as usize)).map(|b| b.as_mut())
+    }
+
+    /// Whether `pointer` is a live state of this registry.
+    pub fn contains(&self, pointer: *mut std::ffi::c_void) -> bool {
+        !pointer.is_null() && self.live.contains_key(&(pointer as usize))
+    }
+
+    /// Takes the state behind `pointer` out for a moment (to use it with the instance
+    /// borrowed); [`StateRegistry::put_back`] returns it under the same pointer.
+    pub fn take(&mut self, pointer: *mut std::ffi::c_void) -> Option<Box<SavedState>> {
+        self.live.remove(&(pointer as usize))
+    }
+
+    /// Returns a state taken by [`StateRegistry::take`].
+    pub fn put_back(&mut self, pointer: *mut std::ffi::c_void, state: Box<SavedState>) {
+        self.live.insert(pointer as usize, state);
     }
 
     /// Frees the state behind `pointer`; false when it is not one of ours.
     pub fn release(&mut self, pointer: *mut std::ffi::c_void) -> bool {
-        if !self.live.remove(&(pointer as usize)) {
-            return false;
-        }
-        // SAFETY: it was live, so it came from Box::into_raw in `adopt` and is freed once.
-        drop(unsafe { Box::from_raw(pointer.cast::<SavedState>()) });
-        true
+        self.live.remove(&(pointer as usize)).is_some()
     }
 
     /// Number of states not yet freed.
@@ -110,18 +123,37 @@ impl StateRegistry {
     }
 }
 
-impl Drop for StateRegistry {
-    fn drop(&mut self) {
-        for pointer in self.live.drain() {
-            // SAFETY: live pointers came from Box::into_raw in `adopt` and were not freed.
-            drop(unsafe { Box::from_raw(pointer as *mut SavedState) });
-        }
-    }
-}
-
 /// Magic and version of the serialised state format.
 const STATE_MAGIC: &[u8; 8] = b"SCCFMUST";
-const STATE_FORMAT_VERSION: u32 = 1;
+const STATE_FORMAT_VERSION: u32 = 2;
+
+/// The build a serialised state must come from: a state is refused by a library of another
+/// version, whose model layouts may differ even where the bytes happen to decode.
+const BUILD: &str = concat!("libscc ", env!("CARGO_PKG_VERSION"));
+
+/// The fields of a serialised state after its version: identity, build, phase, terminated,
+/// start and stop time, the model's bytes, and whether that was all.
+type Envelope<'a> = (String, String, u8, u8, f64, f64, &'a [u8], bool);
+
+fn parse_envelope<'a>(r: &mut crate::persist::Reader<'a>) -> crate::Result<Envelope<'a>> {
+    fn text(r: &mut crate::persist::Reader) -> crate::Result<String> {
+        let n = u16::from_le_bytes(r.take(2)?.try_into().expect("2 bytes")) as usize;
+        Ok(String::from_utf8_lossy(r.take(n)?).into_owned())
+    }
+    let identity = text(r)?;
+    let build = text(r)?;
+    let (phase, terminated) = (r.u8()?, r.u8()?);
+    let (start, stop) = (r.f64()?, r.f64()?);
+    let len = r.u64()? as usize;
+    let model = r.take(len)?;
+    Ok((identity, build, phase, terminated, start, stop, model, r.is_done()))
+}
+
+/// Appends a length-prefixed string.
+fn put_str(out: &mut Vec<u8>, s: &str) {
+    out.extend_from_slice(&(s.len() as u16).to_le_bytes());
+    out.extend_from_slice(s.as_bytes());
+}
 
 /// One instance of the FMU.
 pub struct Instance {
@@ -138,6 +170,8 @@ pub struct Instance {
     terminated: bool,
     /// FMU states handed out by fmi2GetFMUstate / fmi2DeSerializeFMUstate (and FMI 3's).
     pub states: StateRegistry,
+    /// The host's cancel flag, given to every model this instance holds.
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Instance {
@@ -160,6 +194,21 @@ impl Instance {
             stop_time: None,
             terminated: false,
             states: StateRegistry::default(),
+            cancel: None,
+        }
+    }
+
+    /// Gives the model (and every model it is replaced by: reset, restored states) the flag
+    /// a host raises to cancel a running step.
+    pub fn attach_cancel(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
+        self.model.attach_cancel(flag.clone());
+        self.cancel = Some(flag);
+    }
+
+    fn replace_model(&mut self, model: Box<dyn CoSimModel>) {
+        self.model = model;
+        if let Some(flag) = &self.cancel {
+            self.model.attach_cancel(flag.clone());
         }
     }
 
@@ -267,7 +316,7 @@ impl Instance {
 
     /// Reset to the state right after instantiation: start values, time and flags.
     pub fn reset(&mut self) -> Status {
-        self.model = (self.factory)();
+        self.replace_model((self.factory)());
         self.phase = Phase::Instantiated;
         self.start_time = 0.0;
         self.stop_time = None;
@@ -309,7 +358,8 @@ impl Instance {
     }
 
     /// Writes variables; all are checked (known, type, causality, phase) before any is set, and
-    /// the model refuses non-physical values. On error nothing of the refused value is applied.
+    /// the model refuses non-physical values. All or nothing: on error no value of the call is
+    /// applied, including those before the refused one.
     pub fn set(&mut self, vrs: &[u32], values: &[Value]) -> Status {
         if vrs.len() != values.len() {
             return self.error("number of values differs from number of value references");
@@ -338,12 +388,11 @@ impl Instance {
                 ));
             }
         }
-        for (&vr, &value) in vrs.iter().zip(values) {
-            if let Err(e) = self.model.set(vr, value) {
-                return self.error(&format!("refused: {e}"));
-            }
+        let pairs: Vec<(u32, Value)> = vrs.iter().copied().zip(values.iter().copied()).collect();
+        match self.model.set_all(&pairs) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.error(&format!("refused, nothing set: {e}")),
         }
-        Status::Ok
     }
 
     /// One communication step from `t` by `h`.
@@ -362,6 +411,15 @@ impl Instance {
             return self
                 .error(&format!("communication point {t} differs from the model time {now}"));
         }
+        // FMI 2.0.4 §4.2.1: stepping past a defined stop time is an error (FMI 3 alike).
+        if let Some(stop) = self.stop_time
+            && now + h > stop + 1e-9 * (1.0 + stop.abs())
+        {
+            return self.error(&format!(
+                "a step from {now} s by {h} s ends past the stop time {stop} s set by the \
+                 experiment"
+            ));
+        }
         match self.model.do_step(now, h) {
             Ok(()) => Status::Ok,
             Err(StepFailure::Discard(why)) => {
@@ -372,6 +430,10 @@ impl Instance {
             Err(StepFailure::Error(why)) => {
                 self.phase = Phase::Failed;
                 self.error(&why)
+            }
+            Err(StepFailure::Cancelled(why)) => {
+                self.log(Status::Discard, "logStatusDiscard", &why);
+                Status::Discard
             }
         }
     }
@@ -393,6 +455,22 @@ impl Instance {
         )
     }
 
+    /// Where a saved state may be restored: everywhere a state may be taken, and after an
+    /// error too, since rolling back to a state saved before the failure is what FMI 2.0.4
+    /// allows in its Error state (and FMI 3 likewise).
+    fn check_restore_allowed(&self, call: &str) -> Result<(), Status> {
+        self.require(
+            call,
+            &[
+                Phase::Instantiated,
+                Phase::Initialization,
+                Phase::StepMode,
+                Phase::Terminated,
+                Phase::Failed,
+            ],
+        )
+    }
+
     /// A copy of the current state.
     pub fn get_state(&self) -> Result<SavedState, Status> {
         self.check_state_allowed("get FMU state")?;
@@ -407,10 +485,10 @@ impl Instance {
 
     /// Restores a state taken by [`Instance::get_state`] or deserialised.
     pub fn set_state(&mut self, state: &SavedState) -> Status {
-        if let Err(s) = self.check_state_allowed("set FMU state") {
+        if let Err(s) = self.check_restore_allowed("set FMU state") {
             return s;
         }
-        self.model = state.model.clone_box();
+        self.replace_model(state.model.clone_box());
         self.phase = state.phase;
         self.start_time = state.start_time;
         self.stop_time = state.stop_time;
@@ -418,55 +496,81 @@ impl Instance {
         Status::Ok
     }
 
-    /// Self-contained bytes of a saved state: magic, format version, flags, model bytes.
+    /// Self-contained bytes of a saved state: magic, format version, the model and build that
+    /// wrote it, phase and flags, the model's bytes, and a CRC-32 of everything before it.
     pub fn serialize(&self, state: &SavedState) -> Vec<u8> {
         let model = state.model.save();
-        let mut out = Vec::with_capacity(64 + model.len());
+        let mut out = Vec::with_capacity(96 + model.len());
         out.extend_from_slice(STATE_MAGIC);
         out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+        put_str(&mut out, state.model.identity());
+        put_str(&mut out, BUILD);
         out.push(state.phase as u8);
         out.push(state.terminated as u8);
         out.extend_from_slice(&state.start_time.to_le_bytes());
         out.extend_from_slice(&state.stop_time.unwrap_or(f64::NAN).to_le_bytes());
         out.extend_from_slice(&(model.len() as u64).to_le_bytes());
         out.extend_from_slice(&model);
+        let crc = crc32fast::hash(&out);
+        out.extend_from_slice(&crc.to_le_bytes());
         out
     }
 
-    /// A saved state from [`Instance::serialize`] bytes; every field is checked.
+    /// A saved state from [`Instance::serialize`] bytes. The checksum comes first (a single
+    /// flipped bit anywhere is refused), then the model and build by name, then every field
+    /// (the model checks its own).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState, Status> {
         let fail = |why: &str| self.error(&format!("cannot deserialize FMU state: {why}"));
-        let header = 8 + 4 + 1 + 1 + 8 + 8 + 8;
-        if bytes.len() < header || &bytes[..8] != STATE_MAGIC {
+        if bytes.len() < 8 + 4 + 4 || &bytes[..8] != STATE_MAGIC {
             return Err(fail("not a libscc FMU state"));
         }
-        let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().expect("4 bytes"));
-        let f64_at = |i: usize| f64::from_le_bytes(bytes[i..i + 8].try_into().expect("8 bytes"));
-        let version = u32_at(8);
+        let (body, crc) = bytes.split_at(bytes.len() - 4);
+        let mut r = crate::persist::Reader::new(&body[8..]);
+        let version = r.u32().map_err(|e| fail(&e.to_string()))?;
         if version != STATE_FORMAT_VERSION {
             return Err(fail(&format!(
-                "format version {version}, expected {STATE_FORMAT_VERSION}"
+                "format version {version}, this library reads {STATE_FORMAT_VERSION}"
             )));
         }
-        let phase = match bytes[12] {
+        if crc32fast::hash(body).to_le_bytes() != crc {
+            return Err(fail("checksum mismatch: the bytes are corrupted or truncated"));
+        }
+        let (identity, build, phase, terminated, start_time, stop, model, done) =
+            parse_envelope(&mut r).map_err(|e| fail(e.message()))?;
+        let ours = self.model.identity();
+        if identity != ours || build != BUILD {
+            return Err(fail(&format!(
+                "it was saved by model '{identity}' of {build}; this is model '{ours}' of {BUILD}"
+            )));
+        }
+        if !done {
+            return Err(fail("length does not match"));
+        }
+        let phase = match phase {
             0 => Phase::Instantiated,
             1 => Phase::Initialization,
             2 => Phase::StepMode,
             3 => Phase::Terminated,
             _ => return Err(fail("invalid phase")),
         };
-        let terminated = match bytes[13] {
+        let terminated = match terminated {
             0 => false,
             1 => true,
             _ => return Err(fail("invalid flag")),
         };
-        let start_time = f64_at(14);
-        let stop = f64_at(22);
-        let len = u64::from_le_bytes(bytes[30..38].try_into().expect("8 bytes"));
-        if len != (bytes.len() - header) as u64 {
-            return Err(fail("length does not match"));
+        if !start_time.is_finite() {
+            return Err(fail(&format!("start time {start_time} is not finite")));
         }
-        let model = self.model.load(&bytes[header..]).map_err(|e| fail(&e.to_string()))?;
+        if !(stop.is_nan() || (stop.is_finite() && stop >= start_time)) {
+            return Err(fail(&format!("stop time {stop} is not a stop time after {start_time}")));
+        }
+        let model = self.model.load(model).map_err(|e| fail(&e.to_string()))?;
+        let now = model.time();
+        if !(now >= start_time && (stop.is_nan() || now <= stop + 1e-9 * (1.0 + stop.abs()))) {
+            return Err(fail(&format!(
+                "model time {now} s lies outside the experiment [{start_time}, {stop}] s"
+            )));
+        }
         Ok(SavedState {
             model,
             phase,
@@ -549,8 +653,21 @@ pub(crate) mod test_model {
     }
 
     impl CoSimModel for Decay {
+        fn identity(&self) -> &'static str {
+            "Decay"
+        }
         fn variables(&self) -> &'static [Variable] {
             VARS
+        }
+        fn set_all(&mut self, values: &[(u32, Value)]) -> Result<()> {
+            let before = self.clone();
+            for &(vr, value) in values {
+                if let Err(e) = self.set(vr, value) {
+                    *self = before;
+                    return Err(e);
+                }
+            }
+            Ok(())
         }
         fn get(&self, vr: u32) -> Value {
             match vr {

@@ -10,11 +10,13 @@ use super::model::{ArrayVariable, CoSimModel, StepFailure, Value, Variable};
 use crate::error::check;
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::lbox::simulation::Lbox;
+use crate::lbox::simulation::{Lbox, RunControl};
 use crate::{Error, Result};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 /// Version of the serialised model state (bumped with any change of its layout).
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 /// The L-box FMU model.
 #[derive(Clone)]
@@ -23,83 +25,24 @@ pub struct LboxFmu {
     run: Option<Lbox>,
     time: f64,
     inputs_changed: bool,
+    cancel: Option<Arc<AtomicBool>>,
 }
 
 /// A fresh model with the start values of modelDescription.xml.
 pub fn factory() -> Box<dyn CoSimModel> {
-    Box::new(LboxFmu { config: LboxConfig::default(), run: None, time: 0.0, inputs_changed: false })
+    Box::new(LboxFmu {
+        config: LboxConfig::default(),
+        run: None,
+        time: 0.0,
+        inputs_changed: false,
+        cancel: None,
+    })
 }
 
 impl LboxFmu {
-    fn observation(&self) -> LboxObservation {
-        match &self.run {
-            Some(run) => run.observe().clone(),
-            None => {
-                LboxObservation { t200: -1.0, t400: -1.0, time: self.time, ..Default::default() }
-            }
-        }
-    }
-}
-
-fn real(value: Value, name: &str) -> Result<f64> {
-    match value {
-        Value::Real(v) => Ok(v),
-        _ => Err(Error::InvalidArgument(format!("{name} is a Real"))),
-    }
-}
-
-fn integer(value: Value, name: &str) -> Result<i32> {
-    match value {
-        Value::Integer(v) => Ok(v),
-        _ => Err(Error::InvalidArgument(format!("{name} is an Integer"))),
-    }
-}
-
-impl CoSimModel for LboxFmu {
-    fn variables(&self) -> &'static [Variable] {
-        VARIABLES
-    }
-
-    fn arrays(&self) -> &'static [ArrayVariable] {
-        ARRAYS
-    }
-
-    fn get(&self, reference: u32) -> Value {
-        let c = &self.config;
-        let o = self.observation();
-        match reference {
-            vr::TIME => Value::Real(self.time),
-            vr::GATE_LIFT_TIME => Value::Real(c.gate_lift_time),
-            vr::YIELD_STRESS => Value::Real(c.yield_stress),
-            vr::PLASTIC_VISCOSITY => Value::Real(c.plastic_viscosity),
-            vr::DENSITY => Value::Real(c.density),
-            vr::PARTICLE_SPACING => Value::Real(c.spacing),
-            vr::DIMENSION => Value::Integer(c.dimension as i32),
-            vr::BARS => Value::Integer(c.geometry.bars.count() as i32),
-            vr::AGGREGATES => Value::Boolean(c.aggregates),
-            vr::SEED => Value::Integer(c.seed as i32),
-            vr::WALL_FRICTION => Value::Real(c.wall_friction),
-            vr::REGULARISATION => Value::Real(c.regularisation),
-            vr::FLOW_FRONT => Value::Real(o.flow_front),
-            vr::H1 => Value::Real(o.h1),
-            vr::H2 => Value::Real(o.h2),
-            vr::H2_H1 => Value::Real(o.h2_h1),
-            vr::T200 => Value::Real(o.t200),
-            vr::T400 => Value::Real(o.t400),
-            vr::FLOW_STOPPED => Value::Boolean(o.stopped),
-            vr::VOLUME_ERROR => Value::Real(o.volume_error),
-            vr::KINETIC_ENERGY => Value::Real(o.kinetic_energy),
-            r if vr::AGG_PASSED.contains(&r) => {
-                Value::Integer(o.agg_passed[(r - vr::AGG_PASSED[0]) as usize] as i32)
-            }
-            r if vr::AGG_SECTION.contains(&r) => {
-                Value::Real(o.agg_section[(r - vr::AGG_SECTION[0]) as usize])
-            }
-            _ => Value::Real(f64::NAN),
-        }
-    }
-
-    fn set(&mut self, reference: u32, value: Value) -> Result<()> {
+    /// Applies one value to the configuration, checking what it can alone (type, sign);
+    /// [`CoSimModel::set_all`] validates the whole configuration after.
+    fn apply(&mut self, reference: u32, value: Value) -> Result<()> {
         let c = &mut self.config;
         match reference {
             vr::GATE_LIFT_TIME => {
@@ -115,10 +58,7 @@ impl CoSimModel for LboxFmu {
             }
             vr::DENSITY => c.density = check::positive("density", real(value, "density")?)?,
             vr::PARTICLE_SPACING => {
-                let spacing =
-                    check::positive("particle_spacing", real(value, "particle_spacing")?)?;
-                LboxConfig { spacing, ..c.clone() }.validate()?;
-                c.spacing = spacing;
+                c.spacing = check::positive("particle_spacing", real(value, "particle_spacing")?)?;
             }
             vr::DIMENSION => {
                 c.dimension = match integer(value, "dimension")? {
@@ -171,13 +111,108 @@ impl CoSimModel for LboxFmu {
         Ok(())
     }
 
+    fn observation(&self) -> LboxObservation {
+        match &self.run {
+            Some(run) => run.observe().clone(),
+            None => {
+                LboxObservation { t200: -1.0, t400: -1.0, time: self.time, ..Default::default() }
+            }
+        }
+    }
+}
+
+fn real(value: Value, name: &str) -> Result<f64> {
+    match value {
+        Value::Real(v) => Ok(v),
+        _ => Err(Error::InvalidArgument(format!("{name} is a Real"))),
+    }
+}
+
+fn integer(value: Value, name: &str) -> Result<i32> {
+    match value {
+        Value::Integer(v) => Ok(v),
+        _ => Err(Error::InvalidArgument(format!("{name} is an Integer"))),
+    }
+}
+
+impl CoSimModel for LboxFmu {
+    fn identity(&self) -> &'static str {
+        super::served::MODEL_IDENTIFIER
+    }
+
+    fn variables(&self) -> &'static [Variable] {
+        VARIABLES
+    }
+
+    fn set(&mut self, reference: u32, value: Value) -> Result<()> {
+        self.set_all(&[(reference, value)])
+    }
+
+    fn set_all(&mut self, values: &[(u32, Value)]) -> Result<()> {
+        // A set touches only the configuration and the inputs flag, so those are what a
+        // refusal puts back; the running simulation is not copied. The values are applied
+        // together and the configuration validated once, as `scc_lbox_new` validates it, so
+        // no value is accepted here that the run would refuse later, and the order of the
+        // values in one call does not matter.
+        let before = (self.config.clone(), self.inputs_changed);
+        let result = values
+            .iter()
+            .try_for_each(|&(reference, value)| self.apply(reference, value))
+            .and_then(|()| self.config.validate());
+        if result.is_err() {
+            (self.config, self.inputs_changed) = before;
+        }
+        result
+    }
+
+    fn arrays(&self) -> &'static [ArrayVariable] {
+        ARRAYS
+    }
+
+    fn get(&self, reference: u32) -> Value {
+        let c = &self.config;
+        let o = self.observation();
+        match reference {
+            vr::TIME => Value::Real(self.time),
+            vr::GATE_LIFT_TIME => Value::Real(c.gate_lift_time),
+            vr::YIELD_STRESS => Value::Real(c.yield_stress),
+            vr::PLASTIC_VISCOSITY => Value::Real(c.plastic_viscosity),
+            vr::DENSITY => Value::Real(c.density),
+            vr::PARTICLE_SPACING => Value::Real(c.spacing),
+            vr::DIMENSION => Value::Integer(c.dimension as i32),
+            vr::BARS => Value::Integer(c.geometry.bars.count() as i32),
+            vr::AGGREGATES => Value::Boolean(c.aggregates),
+            vr::SEED => Value::Integer(c.seed as i32),
+            vr::WALL_FRICTION => Value::Real(c.wall_friction),
+            vr::REGULARISATION => Value::Real(c.regularisation),
+            vr::FLOW_FRONT => Value::Real(o.flow_front),
+            vr::H1 => Value::Real(o.h1),
+            vr::H2 => Value::Real(o.h2),
+            vr::H2_H1 => Value::Real(o.h2_h1),
+            vr::T200 => Value::Real(o.t200),
+            vr::T400 => Value::Real(o.t400),
+            vr::FLOW_STOPPED => Value::Boolean(o.stopped),
+            vr::VOLUME_ERROR => Value::Real(o.volume_error),
+            vr::KINETIC_ENERGY => Value::Real(o.kinetic_energy),
+            r if vr::AGG_PASSED.contains(&r) => {
+                Value::Integer(o.agg_passed[(r - vr::AGG_PASSED[0]) as usize] as i32)
+            }
+            r if vr::AGG_SECTION.contains(&r) => {
+                Value::Real(o.agg_section[(r - vr::AGG_SECTION[0]) as usize])
+            }
+            _ => Value::Real(f64::NAN),
+        }
+    }
+
     fn initialize(&mut self, start_time: f64) -> Result<()> {
         if start_time != 0.0 {
             return Err(Error::InvalidArgument(format!(
                 "the L-box starts when the gate starts to rise: start time must be 0, got {start_time}"
             )));
         }
-        self.run = Some(Lbox::new(self.config.clone())?);
+        let mut run = Lbox::new(self.config.clone())?;
+        run.set_control(RunControl { cancel: self.cancel.clone(), ..RunControl::default() });
+        self.run = Some(run);
         self.time = 0.0;
         self.inputs_changed = false;
         Ok(())
@@ -198,6 +233,9 @@ impl CoSimModel for LboxFmu {
                 self.time = t + h;
                 Ok(())
             }
+            Err(crate::Error::Cancelled(why)) => Err(StepFailure::Cancelled(format!(
+                "the step from t = {t} s was cancelled ({why}); the state is as before it"
+            ))),
             Err(e) => {
                 self.time = run.observe().time;
                 Err(StepFailure::Discard(format!(
@@ -214,6 +252,13 @@ impl CoSimModel for LboxFmu {
 
     fn clone_box(&self) -> Box<dyn CoSimModel> {
         Box::new(self.clone())
+    }
+
+    fn attach_cancel(&mut self, flag: Arc<AtomicBool>) {
+        if let Some(run) = self.run.as_mut() {
+            run.set_control(RunControl { cancel: Some(flag.clone()), ..RunControl::default() });
+        }
+        self.cancel = Some(flag);
     }
 
     fn save(&self) -> Vec<u8> {
@@ -241,15 +286,38 @@ impl CoSimModel for LboxFmu {
             return Err(bad("unknown state version"));
         }
         let time = r.f64()?;
-        let inputs_changed = r.u8()? != 0;
+        let inputs_changed = r.u8()?;
         let len = r.u64()? as usize;
         let config = crate::lbox::persist::config_from_bytes(r.take(len)?)?;
+        let inputs_changed = match inputs_changed {
+            0 => false,
+            1 => true,
+            _ => return Err(bad("invalid flag")),
+        };
         let run = match r.u8()? {
             0 => None,
             1 => Some(Lbox::load(r.rest())?),
             _ => return Err(bad("invalid flag")),
         };
-        Ok(Box::new(LboxFmu { config, run, time, inputs_changed }))
+        let run_time = run.as_ref().map_or(0.0, |run| run.observe().time);
+        // The run measures at its own sampling points; a communication step shorter than
+        // 1e-12 s moves the model time alone, within the tolerance `do_step` accepts.
+        if !(time.is_finite() && (time - run_time).abs() <= 1e-9 * (1.0 + run_time.abs())) {
+            return Err(bad(&format!("model time {time} s is not the run's time {run_time} s")));
+        }
+        // Inputs set since the last step are validated against the run's configuration, as a
+        // set would have been.
+        if let Some(run) = &run {
+            let c = &config;
+            LboxConfig {
+                gate_lift_time: c.gate_lift_time,
+                yield_stress: c.yield_stress,
+                plastic_viscosity: c.plastic_viscosity,
+                ..run.config().clone()
+            }
+            .validate()?;
+        }
+        Ok(Box::new(LboxFmu { config, run, time, inputs_changed, cancel: None }))
     }
 }
 

@@ -88,10 +88,16 @@ pub enum StepFailure {
     Discard(String),
     /// The state is broken: FMI's Error.
     Error(String),
+    /// The host cancelled the step; the state is as before it and stepping may go on: FMI's
+    /// Discard, without "terminated".
+    Cancelled(String),
 }
 
 /// A co-simulation model served by the FMI layers.
 pub trait CoSimModel {
+    /// The model's name, written into serialised states so that a state of another model is
+    /// refused by name.
+    fn identity(&self) -> &'static str;
     /// The variable table (value references are unique).
     fn variables(&self) -> &'static [Variable];
     /// FMI 3 array views of scalar variables (none by default).
@@ -103,6 +109,9 @@ pub trait CoSimModel {
     /// Sets a parameter or input listed in the table; refuses non-physical values with an
     /// error naming the variable, leaving the model unchanged.
     fn set(&mut self, vr: u32, value: Value) -> Result<()>;
+    /// Sets several variables in order, all or nothing: when one is refused the model is left
+    /// as it was before the call (the wrapper has checked types and causalities).
+    fn set_all(&mut self, values: &[(u32, Value)]) -> Result<()>;
     /// Builds the simulation from the parameters (FMI's exit from initialisation mode).
     fn initialize(&mut self, start_time: f64) -> Result<()>;
     /// Advances from `t` by `h` (the wrapper has checked `t` is the model time).
@@ -115,4 +124,7 @@ pub trait CoSimModel {
     fn save(&self) -> Vec<u8>;
     /// A model restored from [`CoSimModel::save`] bytes, possibly of another process.
     fn load(&self, bytes: &[u8]) -> Result<Box<dyn CoSimModel>>;
+    /// The flag the host raises to cancel a running step (`fmi2CancelStep`); a model whose
+    /// steps are short may ignore it.
+    fn attach_cancel(&mut self, _flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {}
 }

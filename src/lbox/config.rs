@@ -4,6 +4,47 @@ use crate::Result;
 use crate::error::check;
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::LboxGeometry;
+use crate::lbox::scene::{WALL_LAYERS, effective_spacing};
+
+/// The shortest gate lift other than 0 (instantaneous), s. The 150 mm opening's free-fall
+/// time is sqrt(2 * 0.15 / 9.81) = 0.17 s: a gate much faster than that outruns the concrete,
+/// and the release is instantaneous in all but name. Measured (2D, 25 and 12.5 mm): lifts of
+/// 0.1-3 ms fling a particle out of the top of the hopper within 0.03-0.06 s, 10-20 ms lifts
+/// run but drive the front ahead of the instantaneous release (the plate pushes the concrete),
+/// and 0.05 s is the shortest lift tried that ran clean at both spacings.
+pub const MIN_GATE_LIFT_TIME: f64 = 0.05;
+
+/// Default [`LboxConfig::max_particles`]: about 9 GB of memory in 3D, twice the finest
+/// validation run (3D, 5 mm, full width). Raise it deliberately for a finer run.
+pub const DEFAULT_MAX_PARTICLES: usize = 2_000_000;
+
+/// Fewest particle spacings across any dimension of the apparatus (width, lengths, heights).
+pub const MIN_PARTICLES_ACROSS: f64 = 4.0;
+
+/// Memory per fluid and per wall particle, bytes, in 2D and 3D: [`Simulation::memory_bytes`]
+/// (crate::sph::Simulation::memory_bytes) of the reference L-box runs, rounded up; used only to
+/// say in a refusal how much memory a configuration would have needed.
+const BYTES_PER_FLUID: [f64; 2] = [2_500.0, 4_600.0];
+const BYTES_PER_WALL: f64 = 200.0;
+
+/// How many particles a configuration will make, and the memory they take, estimated from the
+/// geometry alone before anything is allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SizeEstimate {
+    /// Fluid particles (the whole width; the half-width domain holds half).
+    pub fluid: f64,
+    /// Wall particles.
+    pub walls: f64,
+    /// Bytes of the simulation's arrays and neighbour lists.
+    pub bytes: f64,
+}
+
+impl SizeEstimate {
+    /// Fluid and wall particles together.
+    pub fn particles(&self) -> f64 {
+        self.fluid + self.walls
+    }
+}
 
 /// Everything that defines one L-box run. Defaults: the standard apparatus with two bars,
 /// filled to 12.0 litres, mix 60C of the thesis (eta 9.00 Pa s, Table 7.1; density 2310 kg/m^3 as fmu.md sets).
@@ -41,6 +82,9 @@ pub struct LboxConfig {
     pub end_time: f64,
     /// Stop as soon as the flow has come to rest (lbox::stop) instead of at `end_time`.
     pub stop_when_at_rest: bool,
+    /// Most particles (fluid and walls) a run may make: a finer spacing is refused before
+    /// anything is allocated ([`LboxConfig::size_estimate`]).
+    pub max_particles: usize,
 }
 
 impl Default for LboxConfig {
@@ -61,6 +105,7 @@ impl Default for LboxConfig {
             seed: 1,
             end_time: 10.0,
             stop_when_at_rest: true,
+            max_particles: DEFAULT_MAX_PARTICLES,
         }
     }
 }
@@ -79,6 +124,14 @@ impl LboxConfig {
         check::positive("density", self.density)?;
         check::positive("regularisation m", self.regularisation)?;
         check::non_negative("gate_lift_time", self.gate_lift_time)?;
+        if self.gate_lift_time > 0.0 && self.gate_lift_time < MIN_GATE_LIFT_TIME {
+            return Err(crate::Error::OutOfRange(format!(
+                "gate_lift_time {} s is shorter than {MIN_GATE_LIFT_TIME} s: a gate that fast \
+                 outruns the concrete (the opening's free-fall time is 0.17 s) and flings it; \
+                 give 0 for an instantaneous release",
+                self.gate_lift_time
+            )));
+        }
         check::non_negative("wall_friction", self.wall_friction)?;
         if let Some(tau_s) = self.wall_slip_yield_stress {
             check::non_negative("wall_slip_yield_stress", tau_s)?;
@@ -91,14 +144,70 @@ impl LboxConfig {
                 self.dimension
             )));
         }
-        let thinnest = self.geometry.width.min(self.geometry.channel_height);
-        if self.spacing > thinnest / 4.0 {
+        let g = &self.geometry;
+        let r0 = effective_spacing(self.spacing);
+        for (name, length) in [
+            ("width", g.width),
+            ("channel_height", g.channel_height),
+            ("hopper_length", g.hopper_length),
+            ("channel_length", g.channel_length),
+            ("fill_height", g.fill_height),
+        ] {
+            if self.dimension == 2 && name == "width" {
+                continue;
+            }
+            if self.spacing > length / MIN_PARTICLES_ACROSS || r0 > length / MIN_PARTICLES_ACROSS {
+                return Err(crate::Error::OutOfRange(format!(
+                    "particle_spacing {} m leaves fewer than {MIN_PARTICLES_ACROSS} particles \
+                     across the {name} of {length} m",
+                    self.spacing
+                )));
+            }
+        }
+        if self.max_particles == 0 {
+            return Err(crate::Error::InvalidArgument("max_particles must be positive".into()));
+        }
+        let size = self.size_estimate();
+        // NaN (an overflowing geometry) is refused with the rest.
+        if size.particles().is_nan() || size.particles() > self.max_particles as f64 {
             return Err(crate::Error::OutOfRange(format!(
-                "particle_spacing {} m leaves fewer than 4 particles across {} m",
-                self.spacing, thinnest
+                "particle_spacing {} m would make about {:.3e} particles ({:.3e} fluid, {:.3e} \
+                 wall) and need about {:.3e} bytes of memory, over the limit of {} particles \
+                 (max_particles)",
+                self.spacing,
+                size.particles(),
+                size.fluid,
+                size.walls,
+                size.bytes,
+                self.max_particles
             )));
         }
         Ok(())
+    }
+
+    /// The particles this configuration makes and their memory, from the geometry alone
+    /// (nothing is allocated): the fill volume over the cell of one particle, and the walls as
+    /// `WALL_LAYERS` layers behind every inner face (floor, back, end and side walls, the gate
+    /// plate, bars). Tested against the scenes actually built (within a factor 0.7-1.5).
+    pub fn size_estimate(&self) -> SizeEstimate {
+        let g = &self.geometry;
+        let r0 = effective_spacing(self.spacing);
+        let layers = WALL_LAYERS as f64;
+        let length = g.hopper_length + g.channel_length;
+        let d3 = self.dimension == 3;
+        let (fluid, walls) = if d3 {
+            let area = length * g.width
+                + 2.0 * g.width * g.hopper_height
+                + g.width * g.channel_height
+                + 2.0 * (g.hopper_length * g.hopper_height + g.channel_length * g.channel_height)
+                + g.bars.count() as f64 * std::f64::consts::PI * g.bar_diameter * g.channel_height;
+            (g.fill_volume() / r0.powi(3), layers * area / (r0 * r0))
+        } else {
+            let perimeter = length + 2.0 * g.hopper_height + g.channel_height;
+            (g.hopper_length * g.fill_height / (r0 * r0), layers * perimeter / r0)
+        };
+        let bytes = fluid * BYTES_PER_FLUID[d3 as usize] + walls * BYTES_PER_WALL;
+        SizeEstimate { fluid, walls, bytes }
     }
 }
 

@@ -8,6 +8,7 @@
 
 use crate::Result;
 use crate::error::check;
+use crate::lbox::config::MIN_GATE_LIFT_TIME;
 
 /// Shape of the lift: how the lower edge height grows with time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,16 +49,19 @@ impl GateMotion {
     }
 
     /// The same gate with a new lift time from `now` on: it continues from its current height
-    /// and reaches the top at `new_lift_time` (at once if that has passed).
+    /// and reaches the top at `new_lift_time`. A lift time of 0 opens it at once. Otherwise it
+    /// never rises faster than a whole lift of [`MIN_GATE_LIFT_TIME`] would (a lift time that
+    /// has passed, or nearly, would fling the concrete as too short a lift does).
     pub fn retimed(&self, now: f64, new_lift_time: f64) -> Result<Self> {
         check::non_negative("gate_lift_time", new_lift_time)?;
         check::finite("time", now)?;
-        Ok(GateMotion {
-            lift_time: new_lift_time.max(now),
-            start_time: now,
-            start_height: self.edge_height(now),
-            ..*self
-        })
+        let remaining = 1.0 - self.edge_height(now) / self.opening_height;
+        let lift_time = if new_lift_time == 0.0 {
+            now
+        } else {
+            new_lift_time.max(now + MIN_GATE_LIFT_TIME * remaining)
+        };
+        Ok(GateMotion { lift_time, start_time: now, start_height: self.edge_height(now), ..*self })
     }
 
     fn duration(&self) -> f64 {
@@ -139,7 +143,11 @@ mod tests {
         assert!((faster.edge_height(0.6) - 0.15).abs() < 1e-15);
         assert!((faster.speed(0.55) - 0.075 / 0.1).abs() < 1e-12);
         let late = g.retimed(0.5, 0.2).unwrap();
-        assert!(late.is_open(0.5), "a lift time already passed opens the gate at once");
+        assert!(!late.is_open(0.5), "a lift time already passed does not fling the gate up");
+        let fastest = 0.15 / MIN_GATE_LIFT_TIME;
+        assert!((late.speed(0.51) - fastest).abs() < 1e-9, "{} m/s", late.speed(0.51));
+        assert!(late.is_open(0.5 + 0.5 * MIN_GATE_LIFT_TIME + 1e-12));
+        assert!(g.retimed(0.5, 0.0).unwrap().is_open(0.5), "0 opens the gate at once");
         assert!(g.retimed(0.5, -1.0).is_err());
     }
 

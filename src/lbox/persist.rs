@@ -38,7 +38,17 @@ pub fn config_to_bytes(c: &LboxConfig) -> Vec<u8> {
     w.u8(c.aggregates as u8);
     w.u8(c.stop_when_at_rest as u8);
     w.u64(c.seed);
+    w.u64(c.max_particles as u64);
     w.0
+}
+
+/// A flag byte, which must be 0 or 1: any other value is corruption, not "false".
+fn flag(r: &mut Reader, name: &str) -> Result<bool> {
+    match r.u8()? {
+        0 => Ok(false),
+        1 => Ok(true),
+        b => Err(Error::InvalidArgument(format!("configuration flag {name} is {b}, not 0 or 1"))),
+    }
 }
 
 /// The configuration back from [`config_to_bytes`], validated.
@@ -49,11 +59,14 @@ pub fn config_from_bytes(bytes: &[u8]) -> Result<LboxConfig> {
         *v = r.f64()?;
     }
     let bars = BarLayout::from_count(r.u8()? as i64)?;
-    let gate_profile = if r.u8()? == 1 { LiftProfile::Smooth } else { LiftProfile::Linear };
+    let gate_profile =
+        if flag(&mut r, "gate_profile")? { LiftProfile::Smooth } else { LiftProfile::Linear };
     let dimension = r.u8()? as u32;
-    let aggregates = r.u8()? == 1;
-    let stop_when_at_rest = r.u8()? == 1;
+    let aggregates = flag(&mut r, "aggregates")?;
+    let stop_when_at_rest = flag(&mut r, "stop_when_at_rest")?;
     let seed = r.u64()?;
+    let max_particles = usize::try_from(r.u64()?)
+        .map_err(|_| Error::InvalidArgument("max_particles does not fit this machine".into()))?;
     if !r.is_done() {
         return Err(Error::InvalidArgument("configuration bytes have trailing data".into()));
     }
@@ -84,6 +97,7 @@ pub fn config_from_bytes(bytes: &[u8]) -> Result<LboxConfig> {
         seed,
         end_time: f[16],
         stop_when_at_rest,
+        max_particles,
     };
     config.validate()?;
     Ok(config)

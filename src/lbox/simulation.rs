@@ -12,6 +12,9 @@ use crate::persist::{Reader, Writer};
 use crate::sph::neighbours::CellGrid;
 use crate::sph::{Escape, Params, Simulation, Vector};
 use crate::{Error, Result};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// Simulated time between two measurements, s: t200/t400 are interpolated between them.
 pub const SAMPLE_INTERVAL: f64 = 0.005;
@@ -35,6 +38,48 @@ pub struct Lbox {
     time: f64,
     gate: GateMotion,
     stones: Option<Stones>,
+    control: RunControl,
+}
+
+/// Limits a host puts on each call of [`Lbox::advance`]: a flag it may raise from another
+/// thread, and budgets of wall time and steps. A call that hits one is refused with
+/// [`Error::Cancelled`] and leaves the run as it was before the call, like any refused call;
+/// advance in shorter calls to keep the progress of a long run.
+#[derive(Debug, Clone, Default)]
+pub struct RunControl {
+    /// Raised by the host to cancel the call running now (or, if none is, the next one). It
+    /// is lowered again when a call returns cancelled.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// Most wall-clock time one call may take.
+    pub max_wall_time: Option<Duration>,
+    /// Most solver steps one call may take.
+    pub max_steps: Option<u64>,
+}
+
+impl RunControl {
+    /// Whether a call that started at `start` and has taken `steps` steps may take another;
+    /// the reason it may not otherwise.
+    fn check(&self, start: Instant, steps: u64) -> Result<()> {
+        if let Some(flag) = &self.cancel
+            && flag.swap(false, Ordering::AcqRel)
+        {
+            return Err(Error::Cancelled("cancelled by the host".into()));
+        }
+        if let Some(max) = self.max_steps
+            && steps >= max
+        {
+            return Err(Error::Cancelled(format!("the step budget of {max} steps ran out")));
+        }
+        if let Some(max) = self.max_wall_time
+            && start.elapsed() >= max
+        {
+            return Err(Error::Cancelled(format!(
+                "the wall-time budget of {:.3} s ran out",
+                max.as_secs_f64()
+            )));
+        }
+        Ok(())
+    }
 }
 
 /// The coarse aggregates of a run with `aggregates` on.
@@ -46,7 +91,7 @@ struct Stones {
 }
 
 /// Version of [`Lbox::save`]'s byte layout.
-const LBOX_STATE_VERSION: u32 = 3;
+const LBOX_STATE_VERSION: u32 = 4;
 
 /// Mortar velocity and effective viscosity at a point: Shepard-normalised kernel averages over
 /// the fluid particles within one support (None where there is no fluid).
@@ -143,6 +188,19 @@ impl Lbox {
     /// not mirror-symmetric (2D, aggregates, an off-centre bar layout).
     pub fn with_domain(config: LboxConfig, half_width: Option<bool>) -> Result<Self> {
         config.validate()?;
+        // The particle limit bounds what is asked for; this asks the allocator once for that
+        // much before the scene is built, so that a machine without the memory refuses the
+        // run with a message instead of aborting the host on a failed allocation.
+        let size = config.size_estimate();
+        let mut probe: Vec<u8> = Vec::new();
+        if probe.try_reserve_exact(size.bytes as usize).is_err() {
+            return Err(Error::OutOfRange(format!(
+                "about {:.3e} bytes for {:.3e} particles cannot be allocated on this machine",
+                size.bytes,
+                size.particles()
+            )));
+        }
+        drop(probe);
         let symmetric =
             config.dimension == 3 && !config.aggregates && config.geometry.is_symmetric();
         let half_width = match half_width {
@@ -202,6 +260,7 @@ impl Lbox {
             observation: LboxObservation::default(),
             time: 0.0,
             stones,
+            control: RunControl::default(),
         };
         run.measure()?;
         Ok(run)
@@ -315,15 +374,46 @@ impl Lbox {
         self.stop.stopped_at()
     }
 
+    /// The limits put on each call of [`Lbox::advance`].
+    pub fn set_control(&mut self, control: RunControl) {
+        self.control = control;
+    }
+
     /// Advances to `t_end` (s), measuring every [`SAMPLE_INTERVAL`] and calling `progress`
     /// with each measurement. Once the flow has stopped (and `stop_when_at_rest` is set) time
     /// advances without stepping the particles: the concrete is at rest.
-    pub fn advance(
+    ///
+    /// A call is all or nothing: one that fails (a blow-up, NotConverged), is cancelled or
+    /// runs out of its budget ([`RunControl`], Cancelled) leaves the run exactly as it was
+    /// before the call. That costs one copy of the run per call, small against the steps of a
+    /// call. `t_end` before the current time is refused; equal to it, nothing happens.
+    pub fn advance(&mut self, t_end: f64, progress: impl FnMut(&LboxObservation)) -> Result<()> {
+        crate::error::check::finite("t_end", t_end)?;
+        if t_end < self.time - 1e-12 {
+            return Err(Error::InvalidArgument(format!(
+                "t_end {t_end} s is before the current time {} s: a run cannot go backwards",
+                self.time
+            )));
+        }
+        if t_end <= self.time + 1e-12 {
+            return Ok(());
+        }
+        let before = self.clone();
+        let result = self.advance_uncommitted(t_end, progress);
+        if result.is_err() {
+            *self = before;
+        }
+        result
+    }
+
+    fn advance_uncommitted(
         &mut self,
         t_end: f64,
         mut progress: impl FnMut(&LboxObservation),
     ) -> Result<()> {
-        crate::error::check::finite("t_end", t_end)?;
+        let start = Instant::now();
+        let mut steps = 0u64;
+        let mut refusal = None;
         while self.time < t_end - 1e-12 {
             if self.observation.stopped && self.config.stop_when_at_rest {
                 self.time = t_end;
@@ -331,10 +421,21 @@ impl Lbox {
                 break;
             }
             let next = (self.time + SAMPLE_INTERVAL).min(t_end);
-            match &mut self.engine {
-                Engine::Two(s) => s.advance_to(next, |_| {})?,
-                Engine::Three(s) => s.advance_to(next, |_| {})?,
+            self.control.check(start, steps)?;
+            let control = &self.control;
+            let mut keep_going = |_: &crate::sph::StepInfo| {
+                steps += 1;
+                refusal = control.check(start, steps).err();
+                refusal.is_none()
             };
+            let reached = match &mut self.engine {
+                Engine::Two(s) => s.advance_while(next, &mut keep_going)?,
+                Engine::Three(s) => s.advance_while(next, &mut keep_going)?,
+            };
+            if let Some(why) = refusal.take() {
+                return Err(why);
+            }
+            debug_assert!(reached, "the engine stops short only when refused");
             let dt = next - self.time;
             self.time = next;
             if let (Some(stones), Engine::Three(sim)) = (&mut self.stones, &self.engine) {
@@ -522,7 +623,61 @@ impl Lbox {
         if !r.is_done() {
             return Err(Error::InvalidArgument("L-box state has trailing bytes".into()));
         }
+        run.check_restored()?;
         Ok(run)
+    }
+
+    /// Refuses a restored run whose fields no run could have reached: bytes that decode but
+    /// are corrupt must not step on from a state that was never simulated.
+    fn check_restored(&self) -> Result<()> {
+        let bad = |what: String| Err(Error::InvalidArgument(format!("L-box state: {what}")));
+        let t = self.time;
+        if !(t.is_finite() && t >= 0.0) {
+            return bad(format!("time {t} s is not a time of a run"));
+        }
+        let engine_time = match &self.engine {
+            Engine::Two(s) => s.time(),
+            Engine::Three(s) => s.time(),
+        };
+        if (engine_time - t).abs().is_nan() || (engine_time - t).abs() > 1e-6 {
+            return bad(format!("the particles are at t = {engine_time} s, the run at {t} s"));
+        }
+        let g = &self.gate;
+        if !(g.lift_time.is_finite()
+            && g.lift_time >= 0.0
+            && g.start_time.is_finite()
+            && (0.0..=t + 1e-12).contains(&g.start_time)
+            && (0.0..=g.opening_height).contains(&g.start_height))
+        {
+            return bad(format!("gate {g:?} is not a gate of this run"));
+        }
+        let o = &self.observation;
+        let lengths = [o.flow_front, o.h1, o.h2, o.h2_h1, o.kinetic_energy];
+        if !(lengths.iter().all(|v| v.is_finite() && *v >= 0.0)
+            && o.volume_error.is_finite()
+            && o.agg_section.iter().all(|v| v.is_finite() && *v >= 0.0)
+            && (o.time - t).abs() <= 1e-9 * (1.0 + t))
+        {
+            return bad("measurements are not finite, or not those of the run's time".into());
+        }
+        for arrival in [o.t200, o.t400] {
+            if !(arrival == -1.0 || (0.0..=t + 1e-9).contains(&arrival)) {
+                return bad(format!("arrival time {arrival} s is neither -1 nor within the run"));
+            }
+        }
+        let geometry = &self.config.geometry;
+        // A stone's centre stays within the box; the margin allows for a contact overlap.
+        let m = 0.05;
+        let inside = |p: &[f64; 3]| {
+            p.iter().all(|v| v.is_finite())
+                && (-geometry.hopper_length - m..=geometry.channel_length + m).contains(&p[0])
+                && (-m..=geometry.width + m).contains(&p[1])
+                && (-m..=geometry.hopper_height + m).contains(&p[2])
+        };
+        if let Some(a) = self.aggregates().iter().find(|a| !inside(&a.position)) {
+            return bad(format!("aggregate at {:?} m is outside the box", a.position));
+        }
+        Ok(())
     }
 
     /// Mean height change of each aggregate class since placement, m (settlement report).

@@ -224,6 +224,34 @@ impl<const D: usize> Simulation<D> {
         })
     }
 
+    /// Refuses the new fluid positions of a step of `dt` before they are committed: a particle
+    /// outside the domain that has not splashed out over a wall top went through a wall (the
+    /// run is unstable: NotConverged, as a blow-up), and a step may not empty the container.
+    fn check_candidates(&self, positions: &[Vector<D>], dt: f64) -> Result<()> {
+        let escape = self.params.escape;
+        let escaped = |x: &Vector<D>| escape.is_some_and(|e| e.has_escaped(x));
+        if let Some(i) = positions.par_iter().position_first(|x| !escaped(x) && self.is_outside(x))
+        {
+            let (low, high) = self.domain;
+            return Err(Error::NotConverged(format!(
+                "fluid particle {} would be at {:?}, outside the domain {:?} - {:?} at t = {:.6} \
+                 s: the step is refused (unstable run or an open domain too small)",
+                self.ids[i],
+                positions[i].as_slice(),
+                low.as_slice(),
+                high.as_slice(),
+                self.time + dt
+            )));
+        }
+        if escape.is_some() && positions.par_iter().all(escaped) {
+            return Err(Error::OutOfRange(format!(
+                "every fluid particle would have left the domain by t = {:.6} s",
+                self.time + dt
+            )));
+        }
+        Ok(())
+    }
+
     /// Removes the fluid particles that splashed out over the top of the container
     /// (`Params::escape`); returns how many.
     fn remove_escaped(&mut self) -> Result<usize> {
@@ -284,7 +312,7 @@ impl<const D: usize> Simulation<D> {
         let outside =
             self.positions[..self.fluid_count].par_iter().position_first(|x| self.is_outside(x));
         if let Some(i) = outside {
-            return Err(Error::OutOfRange(format!(
+            return Err(Error::NotConverged(format!(
                 "fluid particle {} is at {:?}, outside the domain {:?} - {:?} at t = {:.6} s: the \
                  state is invalid (unstable run or an open domain too small)",
                 self.ids[i],
@@ -790,6 +818,10 @@ impl<const D: usize> Simulation<D> {
                 self.ids[bad], self.time
             )));
         }
+        // Everything that can refuse the step is decided before anything is committed, so that
+        // a refused step leaves the state exactly as it was (a retry, or a master rolling back,
+        // sees the same particles).
+        self.check_candidates(&positions, dt)?;
         // Commit.
         self.spare.0 = list;
         self.positions[..self.fluid_count].copy_from_slice(&positions);
@@ -801,7 +833,6 @@ impl<const D: usize> Simulation<D> {
         self.steps += 1;
         self.move_walls();
         self.remove_escaped()?;
-        self.check_inside_domain()?;
         timings.other = clock.elapsed().as_secs_f64();
         timings.total = start.elapsed().as_secs_f64();
         let info = StepInfo {
@@ -863,18 +894,38 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Advances to time `end` (s), landing on it exactly, calling `progress` after each step.
+    /// A remainder shorter than the minimum step (`Params::min_dt`) is not stepped but carried
+    /// to the next call: the time then lags `end` by less than `min_dt`, where a step of that
+    /// size would be refused (the pressure source scales with 1/dt).
     pub fn advance_to(
         &mut self,
         end: f64,
         mut progress: impl FnMut(&StepInfo),
     ) -> Result<StepInfo> {
+        self.advance_while(end, |info| {
+            progress(info);
+            true
+        })?;
+        Ok(self.last)
+    }
+
+    /// As [`Simulation::advance_to`], but stops early, after a completed step, once
+    /// `keep_going` returns false; returns whether `end` was reached. The state is always that
+    /// of a completed step.
+    pub fn advance_while(
+        &mut self,
+        end: f64,
+        mut keep_going: impl FnMut(&StepInfo) -> bool,
+    ) -> Result<bool> {
         check::finite("end time", end)?;
-        while self.time < end - 1e-12 {
+        while end - self.time >= self.params.min_dt {
             let limit = end - self.time;
             let info = self.step_limited(limit)?;
-            progress(&info);
+            if !keep_going(&info) {
+                return Ok(end - self.time < self.params.min_dt);
+            }
         }
-        Ok(self.last)
+        Ok(true)
     }
 
     /// Simulated time (s).
