@@ -1,7 +1,10 @@
 //! C entry points of the fracture module (c-api.md, "Fracture"; thesis Ch. 6, App. C-E).
 #![allow(non_snake_case)] // `g_F`: the size-independent G_F, spelled as in c-api.md and the thesis.
 
-use super::{SccStatus, guard, input, output, slice, write};
+use super::{
+    Finite, SccStatus, checked, finite_fields, guard, input, output, slice, write_checked,
+    write_checked_slice,
+};
 use crate::Error;
 use crate::fracture::{self, Beam, BilinearLaw, HingeModel};
 
@@ -100,6 +103,28 @@ pub struct SccStatistics {
     pub cov: f64,
 }
 
+finite_fields!(SccBilinear { f_t, a1, a2, b2 });
+finite_fields!(SccHingeFit { law, e_modulus, w1, w2, sigma1_over_ft, g_f, rms_error });
+finite_fields!(SccScaledLaw { law, w1, w2, sigma1_over_ft, g_f });
+finite_fields!(SccStatistics { mean, standard_deviation, cov });
+
+/// A standard error may be +INFINITY by contract (the data do not determine that parameter);
+/// NaN, or a negative infinity, is never a standard error and is refused.
+impl Finite for SccHingeFitUncertainty {
+    fn non_finite(&self) -> Option<(String, f64)> {
+        [
+            ("f_t", self.f_t),
+            ("e_modulus", self.e_modulus),
+            ("w1", self.w1),
+            ("w2", self.w2),
+            ("sigma1_over_ft", self.sigma1_over_ft),
+        ]
+        .into_iter()
+        .find(|&(_, v)| !(v.is_finite() || v == f64::INFINITY))
+        .map(|(name, v)| (name.to_string(), v))
+    }
+}
+
 impl From<&SccBeam> for Beam {
     fn from(b: &SccBeam) -> Self {
         Beam {
@@ -169,8 +194,14 @@ unsafe fn work_of_fracture_into(
     let (d, p) = unsafe { (slice(deflection, n, "deflection")?, slice(load, n, "load")?) };
     let [depth, width, notch, self_weight] = geometry;
     let value = fracture::work_of_fracture(d, p, depth, width, notch, self_weight)?;
+    let value = checked("g_f", value, || {
+        format!(
+            "depth = {depth:e} m, width = {width:e} m, notch = {notch:e} m, \
+             self_weight = {self_weight:e} N and the {n}-point curve"
+        )
+    })?;
     // SAFETY: `out` is non-NULL; the caller provides a writable double.
-    unsafe { write(out, value) };
+    unsafe { write_checked(out, value) };
     Ok(())
 }
 
@@ -226,10 +257,18 @@ pub extern "C" fn scc_fracture_sbe(
             alpha_deep,
             depth,
         )?;
+        let inputs = || {
+            format!(
+                "g_f_shallow = {g_f_shallow:e} N/m, alpha_shallow = {alpha_shallow:e}, \
+                 g_f_deep = {g_f_deep:e} N/m, alpha_deep = {alpha_deep:e}, depth = {depth:e} m"
+            )
+        };
+        let g = checked("g_F", r.g_f_size_independent, inputs)?;
+        let a = checked("a_l", r.transition_length, inputs)?;
         // SAFETY: both checked non-NULL.
         unsafe {
-            write(out_g, r.g_f_size_independent);
-            write(out_a, r.transition_length);
+            write_checked(out_g, g);
+            write_checked(out_a, a);
         }
         Ok(())
     })
@@ -257,12 +296,16 @@ pub unsafe extern "C" fn scc_fracture_sbe_least_squares(
         // SAFETY: the caller provides n readable doubles behind each pointer.
         let (alphas, g_fs) = unsafe { (slice(alphas, n, "alphas")?, slice(g_fs, n, "g_fs")?) };
         let r = fracture::sbe_least_squares(alphas, g_fs, depth)?;
+        let inputs = || format!("depth = {depth:e} m, alphas {alphas:?}, g_fs {g_fs:?} N/m");
+        let g = checked("g_F", r.g_f_size_independent, inputs)?;
+        let a = checked("a_l", r.transition_length, inputs)?;
+        let rms = checked("rms_residual", r.rms_residual, inputs)?;
         // SAFETY: checked non-NULL; the optional one is tested here.
         unsafe {
-            write(out_g, r.g_f_size_independent);
-            write(out_a, r.transition_length);
+            write_checked(out_g, g);
+            write_checked(out_a, a);
             if !rms_residual.is_null() {
-                write(rms_residual, r.rms_residual);
+                write_checked(rms_residual, rms);
             }
         }
         Ok(())
@@ -287,8 +330,9 @@ pub unsafe extern "C" fn scc_fracture_statistics(
         let s = fracture::statistics(values)?;
         let value =
             SccStatistics { mean: s.mean, standard_deviation: s.standard_deviation, cov: s.cov };
+        let value = checked("out", value, || format!("values {values:?}"))?;
         // SAFETY: checked non-NULL.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -319,10 +363,13 @@ pub unsafe extern "C" fn scc_hinge_load(
         }
         let model = HingeModel::new(&Beam::from(beam), &validated_law(law)?, e_modulus)?;
         let loads = model.loads_at_cmods(cmod)?;
-        if n > 0 {
-            // SAFETY: non-NULL, the caller provides n writable doubles.
-            unsafe { std::slice::from_raw_parts_mut(load, n) }.copy_from_slice(&loads);
-        }
+        // One load per CMOD, or the copy below would overrun `load` (a bug: SCC_INTERNAL_ERROR).
+        assert_eq!(loads.len(), n, "loads_at_cmods returned a load per CMOD");
+        let loads = checked("load", loads, || {
+            format!("{beam:?}, {law:?}, e_modulus = {e_modulus:e} Pa, cmod {cmod:?}")
+        })?;
+        // SAFETY: non-NULL when n > 0 (checked above), the caller provides n writable doubles.
+        unsafe { write_checked_slice(load, loads) };
         Ok(())
     })
 }
@@ -370,8 +417,10 @@ pub unsafe extern "C" fn scc_hinge_fit(
         let (beam, cmod, load) =
             unsafe { (input(beam, "beam")?, slice(cmod, n, "cmod")?, slice(load, n, "load")?) };
         let fit = fracture::fit_hinge(&Beam::from(beam), cmod, load)?;
+        let inputs = || format!("{beam:?} and the {n}-point curve");
+        let value = checked("out", hinge_fit_outputs(&fit).0, inputs)?;
         // SAFETY: checked non-NULL.
-        unsafe { write(out, hinge_fit_outputs(&fit).0) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -398,10 +447,12 @@ pub unsafe extern "C" fn scc_hinge_fit_uncertainty(
             unsafe { (input(beam, "beam")?, slice(cmod, n, "cmod")?, slice(load, n, "load")?) };
         let fit = fracture::fit_hinge(&Beam::from(beam), cmod, load)?;
         let (f, u) = hinge_fit_outputs(&fit);
+        let inputs = || format!("{beam:?} and the {n}-point curve");
+        let (f, u) = (checked("out", f, inputs)?, checked("uncertainty", u, inputs)?);
         // SAFETY: checked non-NULL.
         unsafe {
-            write(out, f);
-            write(out_u, u);
+            write_checked(out, f);
+            write_checked(out_u, u);
         }
         Ok(())
     })
@@ -413,8 +464,9 @@ pub extern "C" fn scc_fracture_tensile_from_split(f_st: f64, f_t: *mut f64) -> S
     guard("scc_fracture_tensile_from_split", || {
         let out = output(f_t, "f_t")?;
         let value = fracture::scaling::tensile_strength_from_split(f_st)?;
+        let value = checked("f_t", value, || format!("f_st = {f_st:e} Pa"))?;
         // SAFETY: checked non-NULL.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -439,8 +491,11 @@ pub unsafe extern "C" fn scc_fracture_scale(
         // SAFETY: NULL or a valid struct.
         let fitted = unsafe { input(fitted, "fitted")? };
         let s = fracture::scale_to_size_independent(&BilinearLaw::from(fitted), g_F, f_t)?;
+        let value = checked("out", scaled_out(&s), || {
+            format!("fitted {fitted:?}, g_F = {g_F:e} N/m, f_t = {f_t:e} Pa")
+        })?;
         // SAFETY: checked non-NULL.
-        unsafe { write(out, scaled_out(&s)) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -469,8 +524,11 @@ pub unsafe extern "C" fn scc_fracture_scale_pair(
             g_F,
             f_t,
         )?;
+        let value = checked("out", scaled_out(&s), || {
+            format!("shallow {shallow:?}, deep {deep:?}, g_F = {g_F:e} N/m, f_t = {f_t:e} Pa")
+        })?;
         // SAFETY: checked non-NULL.
-        unsafe { write(out, scaled_out(&s)) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -485,13 +543,21 @@ fn scaled_out(s: &fracture::ScaledLaw) -> SccScaledLaw {
     }
 }
 
-/// Characteristic length `l_ch = E G_F / f_t^2` in m (Eq. 6.9). Returns NaN for a
-/// non-positive or non-finite input, with `scc_last_error()` naming it (cleared on success).
+/// Characteristic length `l_ch = E G_F / f_t^2` in m (Eq. 6.9).
+///
+/// Returns a double rather than a status, so failure is NaN (never an infinity, never 0):
+/// NaN for a non-positive or non-finite input, and NaN when the inputs, each finite, make
+/// l_ch overflow a double (e.g. f_t = 5e-324); `scc_last_error()` then says which (and is
+/// cleared on success). Test the result with `isnan`.
 #[unsafe(no_mangle)]
 pub extern "C" fn scc_characteristic_length(e_modulus: f64, g_F: f64, f_t: f64) -> f64 {
     let mut value = f64::NAN;
     guard("scc_characteristic_length", || {
-        value = fracture::characteristic_length(e_modulus, g_F, f_t)?;
+        let l = fracture::characteristic_length(e_modulus, g_F, f_t)?;
+        value = checked("l_ch", l, || {
+            format!("e_modulus = {e_modulus:e} Pa, g_F = {g_F:e} N/m, f_t = {f_t:e} Pa")
+        })?
+        .into_inner();
         Ok(())
     });
     value

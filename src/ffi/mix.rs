@@ -1,6 +1,6 @@
 //! C entry points of the mix-design module (c-api.md, "Mix design").
 
-use super::{SccStatus, guard, input, output, write};
+use super::{SccStatus, checked, finite_fields, guard, input, output, write_checked};
 use crate::Error;
 use crate::mix::{self, chart, design, slump};
 
@@ -339,6 +339,101 @@ impl From<&mix::MixProperties> for SccMixProperties {
     }
 }
 
+finite_fields!(SccMix {
+    cement,
+    ggbs,
+    water,
+    superplasticizer,
+    limestone_powder,
+    fine_limestone,
+    sand,
+    coarse_aggregate,
+});
+finite_fields!(SccDensities {
+    cement,
+    ggbs,
+    water,
+    superplasticizer,
+    limestone_powder,
+    fine_limestone,
+    sand,
+    coarse_aggregate,
+});
+finite_fields!(SccMixProperties {
+    volume,
+    phi_filler,
+    phi_fine,
+    phi_coarse,
+    plastic_viscosity,
+    paste_volume,
+    solids_volume,
+    paste_to_solids,
+    water_to_powder,
+    w_cm,
+    density,
+});
+finite_fields!(SccMixDesignRequest {
+    target_strength,
+    target_viscosity,
+    water,
+    sp_fraction,
+    ggbs_fraction,
+    air_volume,
+    w_cm,
+    paste_viscosity,
+    t1,
+    t2,
+    t3,
+    cementitious,
+    limestone_powder,
+    fine,
+    coarse,
+});
+finite_fields!(SccMixDesign {
+    before_scaling,
+    volume_before_scaling,
+    mix,
+    properties,
+    w_cm,
+    paste_viscosity,
+    t1,
+    t2,
+    t3,
+    viscosity_deviation,
+    fine_share,
+    coarse_volume,
+});
+finite_fields!(SccChartFit {
+    grade,
+    w_cm,
+    paste_viscosity,
+    viscosity_min,
+    viscosity_max,
+    a,
+    b,
+    r_squared,
+    water_to_powder_min,
+});
+finite_fields!(SccChartPoint {
+    target_viscosity,
+    t1,
+    t2,
+    t3,
+    cementitious,
+    limestone_powder,
+    sand,
+    coarse_aggregate,
+    water,
+    superplasticizer,
+    total_volume,
+    w_cm,
+    water_to_powder,
+    sand_share,
+    paste_to_solids,
+    deviation,
+    viscosity,
+});
+
 /// The densities argument: NULL means the defaults.
 ///
 /// # Safety
@@ -358,9 +453,9 @@ unsafe fn densities_or_default(densities: *const SccDensities) -> mix::Densities
 pub extern "C" fn scc_strength_from_wcm(w_cm: f64, f_cu: *mut f64) -> SccStatus {
     guard("scc_strength_from_wcm", || {
         let out = output(f_cu, "f_cu")?;
-        let value = mix::strength_from_wcm(w_cm)?;
+        let value = checked("f_cu", mix::strength_from_wcm(w_cm)?, || format!("w_cm = {w_cm:e}"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable double.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -372,9 +467,10 @@ pub extern "C" fn scc_strength_from_wcm(w_cm: f64, f_cu: *mut f64) -> SccStatus 
 pub extern "C" fn scc_wcm_for_strength(f_cu: f64, w_cm: *mut f64) -> SccStatus {
     guard("scc_wcm_for_strength", || {
         let out = output(w_cm, "w_cm")?;
-        let value = mix::wcm_for_strength(f_cu)?;
+        let value =
+            checked("w_cm", mix::wcm_for_strength(f_cu)?, || format!("f_cu = {f_cu:e} Pa"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable double.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -386,8 +482,9 @@ pub extern "C" fn scc_wcm_for_strength_law(f_cu: f64, law: u32, w_cm: *mut f64) 
     guard("scc_wcm_for_strength_law", || {
         let out = output(w_cm, "w_cm")?;
         let value = mix::wcm_for_strength_with(f_cu, strength_law(law)?)?;
+        let value = checked("w_cm", value, || format!("f_cu = {f_cu:e} Pa, law {law}"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable double.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -408,9 +505,10 @@ fn strength_law(law: u32) -> crate::Result<mix::StrengthLaw> {
 pub extern "C" fn scc_paste_viscosity(w_cm: f64, eta_paste: *mut f64) -> SccStatus {
     guard("scc_paste_viscosity", || {
         let out = output(eta_paste, "eta_paste")?;
-        let value = mix::paste_viscosity(w_cm)?;
+        let value =
+            checked("eta_paste", mix::paste_viscosity(w_cm)?, || format!("w_cm = {w_cm:e}"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable double.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -420,8 +518,10 @@ pub extern "C" fn scc_paste_viscosity(w_cm: f64, eta_paste: *mut f64) -> SccStat
 pub extern "C" fn scc_densities_default(out: *mut SccDensities) {
     let _ = guard("scc_densities_default", || {
         let out = output(out, "out")?;
+        let value = SccDensities::from(&mix::Densities::default());
+        let value = checked("out", value, || "the default densities".into())?;
         // SAFETY: non-NULL; the caller provides a writable SccDensities.
-        unsafe { write(out, SccDensities::from(&mix::Densities::default())) };
+        unsafe { write_checked(out, value) };
         Ok(())
     });
 }
@@ -431,8 +531,10 @@ pub extern "C" fn scc_densities_default(out: *mut SccDensities) {
 /// `densities` NULL means the defaults; `paste_viscosity` (Pa s) is the paste + air value
 /// (see `scc_paste_viscosity`); `air_volume` in m^3 per m^3 (the thesis uses 0.02).
 /// SCC_INVALID_ARGUMENT: NULL mix/out, NaN or negative mass, no cement + ggbs, non-positive
-/// density or paste viscosity, negative air. SCC_OUT_OF_RANGE: air above 0.5 or a volume
-/// fraction at or beyond its packing limit (Eq. 4.7 infinite).
+/// density or paste viscosity, negative air. SCC_OUT_OF_RANGE: air above 0.5, a volume
+/// fraction at or beyond its packing limit (Eq. 4.7 infinite), an ingredient volume beyond the
+/// largest double (a density such as 5e-324), or any other property that is not finite (a mix
+/// with no aggregate has no finite paste-to-solids ratio).
 ///
 /// # Safety
 /// `mix` and `densities` must each be NULL or point to a valid struct; `out` must be NULL or
@@ -452,8 +554,14 @@ pub unsafe extern "C" fn scc_mix_properties(
         // SAFETY: the caller passes NULL or a valid SccDensities.
         let rho = unsafe { densities_or_default(densities) };
         let p = mix::mix_properties(&m, &rho, paste_viscosity, air_volume)?;
+        let value = checked("out", SccMixProperties::from(&p), || {
+            format!(
+                "{m:?}, {rho:?}, paste_viscosity = {paste_viscosity:e} Pa s, \
+                 air_volume = {air_volume:e}"
+            )
+        })?;
         // SAFETY: `out` is non-NULL; the caller provides a writable struct.
-        unsafe { write(out, SccMixProperties::from(&p)) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -485,8 +593,9 @@ pub extern "C" fn scc_mix_design_request_default(out: *mut SccMixDesignRequest) 
             strength_law: SccStrengthLaw::SCC_STRENGTH_LOW_CORRECTED as u32,
             solids: SccSolids::SCC_SOLIDS_SPLIT as u32,
         };
+        let value = checked("out", value, || "the default request".into())?;
         // SAFETY: non-NULL; the caller provides a writable struct.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     });
 }
@@ -573,8 +682,9 @@ pub unsafe extern "C" fn scc_mix_design(
             accepted: d.accepted as i32,
             reserved: 0,
         };
+        let value = checked("out", value, || format!("{r:?}, {rho:?}"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable struct.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -610,8 +720,9 @@ pub extern "C" fn scc_mix_chart_fit(grade: f64, out: *mut SccChartFit) -> SccSta
             points: u32::try_from(c.points.len()).unwrap_or(u32::MAX),
             water_to_powder_relaxed: config.water_to_powder_relaxed as u32,
         };
+        let value = checked("out", value, || format!("grade = {grade:e} Pa"))?;
         // SAFETY: `out` is non-NULL; the caller provides a writable struct.
-        unsafe { write(out, value) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }
@@ -647,12 +758,15 @@ pub unsafe extern "C" fn scc_mix_chart_points(
                 crate::error::check::in_range("viscosity_step", viscosity_step, 0.01, 11.5)?;
         }
         let c = chart::design_chart(&config)?;
-        for (i, p) in c.points.iter().take(capacity).enumerate() {
-            // SAFETY: i < capacity; the caller provides `capacity` writable points.
-            unsafe { points.add(i).write(p.into()) };
-        }
+        let inputs = || format!("grade = {grade:e} Pa, viscosity_step = {viscosity_step:e} Pa s");
+        let written: Vec<SccChartPoint> = c.points.iter().take(capacity).map(Into::into).collect();
+        let written = checked("points", written, inputs)?;
+        let n = checked("count", c.points.len(), inputs)?;
+        // SAFETY: at most `capacity` points; the caller provides `capacity` writable points
+        // (and `points` is non-NULL whenever capacity > 0, checked above).
+        unsafe { super::write_checked_slice(points, written) };
         // SAFETY: `count` is non-NULL; the caller provides a writable size_t.
-        unsafe { write(count, c.points.len()) };
+        unsafe { write_checked(count, n) };
         Ok(())
     })
 }
@@ -675,8 +789,14 @@ pub extern "C" fn scc_yield_stress_from_slump(
     guard("scc_yield_stress_from_slump", || {
         let out = output(tau_y, "tau_y")?;
         let e = slump::yield_stress_from_spread(spread, density, cone_volume, 0.0)?;
+        let value = checked("tau_y", e.tau_y, || {
+            format!(
+                "spread = {spread:e} m, density = {density:e} kg/m^3, \
+                 cone_volume = {cone_volume:e} m^3"
+            )
+        })?;
         // SAFETY: `out` is non-NULL; the caller provides a writable double.
-        unsafe { write(out, e.tau_y) };
+        unsafe { write_checked(out, value) };
         Ok(())
     })
 }

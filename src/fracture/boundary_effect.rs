@@ -128,6 +128,11 @@ pub fn sbe_least_squares(alphas: &[f64], g_fs: &[f64], depth: f64) -> Result<Sbe
         check_point(&format!("#{i}"), g, a)?;
     }
     let ligaments: Vec<f64> = alphas.iter().map(|a| depth * (1.0 - a)).collect();
+    // Eq. 6.7 is linear in G: fit G_f / max G_f and scale G_F and the misfit back, so that
+    // G_f near the largest double (whose squares overflow) give the same a_l as any other.
+    let g_max = g_fs.iter().fold(0.0, |m: f64, &g| m.max(g));
+    let g_fs: Vec<f64> = g_fs.iter().map(|g| g / g_max).collect();
+    let g_fs = g_fs.as_slice();
     // For fixed a_l: G_F = sum(G h)/sum(h^2), misfit = sum(G^2) - (sum G h)^2/sum h^2.
     let fit = |a_l: f64| {
         let (mut gh, mut hh) = (0.0, 0.0);
@@ -172,10 +177,10 @@ pub fn sbe_least_squares(alphas: &[f64], g_fs: &[f64], depth: f64) -> Result<Sbe
     let a_l = 0.5 * (lo + hi);
     let (g_f, sse) = fit(a_l);
     Ok(SbeResult {
-        g_f_size_independent: g_f,
+        g_f_size_independent: g_f * g_max,
         transition_length: a_l,
         branches: ligaments.iter().map(|&z| size_effect_ratio(z, a_l).1).collect(),
-        rms_residual: (sse / alphas.len() as f64).sqrt(),
+        rms_residual: (sse / alphas.len() as f64).sqrt() * g_max,
     })
 }
 

@@ -88,6 +88,12 @@ pub struct Statistics {
 }
 
 /// Statistics of at least two finite values.
+///
+/// Values near the largest double (1e308) overflow the plain sum and squares; they are then
+/// computed over `value / max|value|` and scaled back, so the mean of finite values is always
+/// finite. SCC_OUT_OF_RANGE (`Error::OutOfRange`) when the COV = SD/|mean| is undefined (a
+/// zero mean: every value 0, or values cancelling) or overflows (a mean tiny against the SD),
+/// or when the SD itself exceeds a double (values spread over more than ~1.8e308).
 pub fn statistics(values: &[f64]) -> Result<Statistics> {
     if values.len() < 2 {
         return Err(Error::InvalidArgument(format!(
@@ -98,11 +104,36 @@ pub fn statistics(values: &[f64]) -> Result<Statistics> {
     for (i, &v) in values.iter().enumerate() {
         check::finite(&format!("value[{i}]"), v)?;
     }
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    let sd = var.sqrt();
-    Ok(Statistics { count: values.len(), mean, standard_deviation: sd, cov: sd / mean.abs() })
+    // Mean and SD of `values / scale`, scaled back by `scale`.
+    let moments = |scale: f64| {
+        let n = values.len() as f64;
+        let mean = values.iter().map(|v| v / scale).sum::<f64>() / n;
+        let var = values.iter().map(|v| (v / scale - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        (mean * scale, var.sqrt() * scale)
+    };
+    let (mut mean, mut sd) = moments(1.0);
+    if !(mean.is_finite() && sd.is_finite()) {
+        (mean, sd) = moments(values.iter().fold(0.0, |m: f64, v| m.max(v.abs())));
+    }
+    if !sd.is_finite() {
+        return Err(Error::OutOfRange(format!(
+            "the standard deviation of the values exceeds the largest double (mean {mean:e})"
+        )));
+    }
+    if mean == 0.0 {
+        return Err(Error::OutOfRange(format!(
+            "the coefficient of variation SD/mean is undefined: the mean of the values is 0 \
+             (SD {sd:e})"
+        )));
+    }
+    let cov = sd / mean.abs();
+    if !cov.is_finite() {
+        return Err(Error::OutOfRange(format!(
+            "the coefficient of variation SD/|mean| = {sd:e}/{:e} exceeds the largest double",
+            mean.abs()
+        )));
+    }
+    Ok(Statistics { count: values.len(), mean, standard_deviation: sd, cov })
 }
 
 #[cfg(test)]

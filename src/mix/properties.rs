@@ -23,8 +23,8 @@ use serde::Serialize;
 
 use super::materials::{Densities, Mix};
 use super::viscosity::mix_viscosity;
-use crate::Result;
 use crate::error::check;
+use crate::{Error, Result};
 
 /// Entrapped air the thesis assumes, m^3 per m^3 (§4.3: "around 2 %"; the `+ 0.02` of §4.4.1).
 pub const DEFAULT_AIR_VOLUME: f64 = 0.02;
@@ -124,6 +124,16 @@ pub fn mix_properties(
     check::positive("paste viscosity", eta_paste)?;
     check::non_negative("air volume", air_volume)?;
     check::in_range("air volume", air_volume, 0.0, 0.5)?;
+    // Densities valid one by one (5e-324 kg/m^3) can still give an ingredient more volume than
+    // a double holds; name it rather than let inf and NaN through the Eq. 4.3 fractions.
+    for ((name, mass), (_, rho)) in mix.named().into_iter().zip(densities.named()) {
+        if !(mass / rho).is_finite() {
+            return Err(Error::OutOfRange(format!(
+                "the volume of {name}, {mass} kg / {rho:e} kg/m^3, exceeds the largest double: \
+                 its density is too small"
+            )));
+        }
+    }
     let v = Volumes::of(mix, densities, air_volume);
     let [phi_filler, phi_fine, phi_coarse] = v.fractions();
     let plastic_viscosity = mix_viscosity(eta_paste, [phi_filler, phi_fine, phi_coarse])?;
