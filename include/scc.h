@@ -23,7 +23,8 @@ typedef enum SccStatus {
    */
   SCC_INVALID_ARGUMENT = 1,
   /**
-   * A valid number outside the model's range of validity.
+   * A valid number outside the model's range of validity, or inputs, each valid, whose
+   * result is not a finite double (overflow, 0/0): SCC_OK never comes with inf or NaN.
    */
   SCC_OUT_OF_RANGE = 2,
   /**
@@ -863,8 +864,12 @@ enum SccStatus scc_fracture_scale_pair(const struct SccBilinear *shallow,
                                        struct SccScaledLaw *out);
 
 /**
- * Characteristic length `l_ch = E G_F / f_t^2` in m (Eq. 6.9). Returns NaN for a
- * non-positive or non-finite input, with `scc_last_error()` naming it (cleared on success).
+ * Characteristic length `l_ch = E G_F / f_t^2` in m (Eq. 6.9).
+ *
+ * Returns a double rather than a status, so failure is NaN (never an infinity, never 0):
+ * NaN for a non-positive or non-finite input, and NaN when the inputs, each finite, make
+ * l_ch overflow a double (e.g. f_t = 5e-324); `scc_last_error()` then says which (and is
+ * cleared on success). Test the result with `isnan`.
  */
 double scc_characteristic_length(double e_modulus, double g_F, double f_t);
 
@@ -946,8 +951,10 @@ void scc_densities_default(struct SccDensities *out);
  * `densities` NULL means the defaults; `paste_viscosity` (Pa s) is the paste + air value
  * (see `scc_paste_viscosity`); `air_volume` in m^3 per m^3 (the thesis uses 0.02).
  * SCC_INVALID_ARGUMENT: NULL mix/out, NaN or negative mass, no cement + ggbs, non-positive
- * density or paste viscosity, negative air. SCC_OUT_OF_RANGE: air above 0.5 or a volume
- * fraction at or beyond its packing limit (Eq. 4.7 infinite).
+ * density or paste viscosity, negative air. SCC_OUT_OF_RANGE: air above 0.5, a volume
+ * fraction at or beyond its packing limit (Eq. 4.7 infinite), an ingredient volume beyond the
+ * largest double (a density such as 5e-324), or any other property that is not finite (a mix
+ * with no aggregate has no finite paste-to-solids ratio).
  *
  * # Safety
  * `mix` and `densities` must each be NULL or point to a valid struct; `out` must be NULL or
