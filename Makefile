@@ -17,7 +17,8 @@ CTESTS     := $(patsubst tests/c/%.c,target/c/%,$(wildcard tests/c/test_*.c))
 export SCC_LIB := $(CURDIR)/$(LIB)
 export SCC_CBINDGEN := $(CBINDGEN)
 
-.PHONY: all build header demo test test-rust test-c test-python test-importer lint fmu bench clean \
+.PHONY: all build header demo test test-rust test-c test-c-sanitize test-python test-importer lint fmu \
+	bench clean \
 	validate-fmu memcheck-python libclang bare-clone
 
 all: build
@@ -43,7 +44,7 @@ demo: fmu $(VENV)/.installed
 	$(SCC) mix design --strength 70MPa --viscosity 11
 	$(VPY) tools/lbox_demo.py
 
-test: lint test-rust test-c test-python test-importer
+test: lint test-rust test-c test-c-sanitize test-python test-importer
 	@echo "make test: all suites passed"
 
 lint:
@@ -67,6 +68,33 @@ test-c: $(CTESTS)
 			$$t || exit 1; \
 		fi; \
 	done
+
+## The same C programs built with AddressSanitizer and UndefinedBehaviorSanitizer (only the C
+## side is instrumented: libscc is Rust and links uninstrumented, which ASan allows), run so that
+## any report fails: halt on the first error, leaks detected (LeakSanitizer works here; it is
+## switched off only if SCC_SANITIZE_LEAKS=0). Skips with one line where $(CC) cannot build and
+## run a sanitized program.
+SAN_FLAGS  := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+SAN_DIR    := target/c-sanitize
+SCC_SANITIZE_LEAKS ?= 1
+SAN_ENV    := ASAN_OPTIONS=halt_on_error=1:detect_leaks=$(SCC_SANITIZE_LEAKS):exitcode=98 \
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=97
+test-c-sanitize: build
+	@mkdir -p $(SAN_DIR)
+	@if ! printf 'int main(void) { return 0; }\n' | \
+		$(CC) $(SAN_FLAGS) -x c - -o $(SAN_DIR)/probe >/dev/null 2>&1 || ! $(SAN_ENV) $(SAN_DIR)/probe; then \
+		echo "test-c-sanitize: skipped: $(CC) cannot build and run a program with $(SAN_FLAGS)"; \
+		exit 0; \
+	fi; \
+	for src in tests/c/test_*.c; do \
+		t=$(SAN_DIR)/$$(basename $$src .c); \
+		$(CC) -std=c11 -Wall -Wextra -Werror -pedantic $(SAN_FLAGS) -Iinclude \
+			-DSCC_DATA_DIR='"$(CURDIR)/data"' $$src -L$(RELEASE) -lscc -lm \
+			-Wl,-rpath,$(CURDIR)/$(RELEASE) -o $$t || exit 1; \
+		echo "$$t"; \
+		$(SAN_ENV) $$t || { echo "test-c-sanitize: $$t failed under the sanitizers" >&2; exit 1; }; \
+	done; \
+	echo "test-c-sanitize: every C test clean under ASan and UBSan (leaks: $(SCC_SANITIZE_LEAKS))"
 
 test-python: fmu $(VENV)/.installed $(CBINDGEN)
 	$(VPY) -m pytest -q tests/python
