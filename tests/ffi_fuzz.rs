@@ -508,8 +508,18 @@ proptest! {
         let mut points = Out::<SccChartPoint>::new(capacity, null[1], std::mem::size_of::<SccChartPoint>());
         let mut count = Out::<usize>::one(null[2], 0);
         let s = unsafe { scc_mix_chart_points(grade, step, points.ptr(), capacity, count.ptr()) };
-        verify("scc_mix_chart_points", s, &[(&points, capacity > 0)], false)?;
         verify("scc_mix_chart_points", s, &[(&count, true)], false)?;
+        if s == SCC_OK {
+            // Only the first min(count, capacity) points are written; the rest keep the sentinel.
+            let written = count.values[0].min(capacity);
+            let (head, tail) = points.values.split_at(written);
+            let head = Out { values: head.to_vec(), ..Out::<SccChartPoint>::new(0, false, points.float_bytes) };
+            let tail = Out { values: tail.to_vec(), ..Out::<SccChartPoint>::new(0, false, 0) };
+            prop_assert!(head.finite().is_ok(), "scc_mix_chart_points: {:?}", head.finite());
+            prop_assert!(tail.untouched(), "scc_mix_chart_points wrote past count");
+        } else {
+            verify("scc_mix_chart_points", s, &[(&points, capacity > 0)], false)?;
+        }
 
         let mut request: SccMixDesignRequest = sentinel();
         scc_mix_design_request_default(&mut request);
