@@ -16,7 +16,7 @@ fn data(name: &str) -> PathBuf {
 type Row = HashMap<String, String>;
 
 fn rows(name: &str) -> Vec<Row> {
-    let mut reader = csv::Reader::from_path(shared(name)).expect("data file");
+    let mut reader = csv::Reader::from_path(data(name)).expect("data file");
     let headers = reader.headers().unwrap().clone();
     reader
         .records()
