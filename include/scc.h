@@ -35,6 +35,11 @@ typedef enum SccStatus {
    * A caught internal failure (a bug in libscc); never unwinds into C.
    */
   SCC_INTERNAL_ERROR = 4,
+  /**
+   * A long call stopped by its caller (`scc_lbox_cancel`, or a budget of
+   * `scc_lbox_set_budget`); the state is as it was before the call.
+   */
+  SCC_CANCELLED = 5,
 } SccStatus;
 
 /**
@@ -105,7 +110,7 @@ typedef enum SccEfnarcFlag {
 } SccEfnarcFlag;
 
 /**
- * An L-box simulation (opaque).
+ * An L-box simulation (opaque: a handle, never dereferenced by the caller).
  */
 typedef struct SccLbox SccLbox;
 
@@ -354,6 +359,12 @@ typedef struct SccLboxConfig {
    * 1: stop stepping once the flow is at rest (time still advances); 0: step to the end.
    */
   int32_t stop_when_at_rest;
+  /**
+   * Most particles (fluid and walls) the run may make (2,000,000, about 9 GB in 3D; 0: that
+   * default). A spacing that needs more is refused by `scc_lbox_new` with
+   * SCC_OUT_OF_RANGE and the estimate, before anything is allocated.
+   */
+  uint32_t max_particles;
 } SccLboxConfig;
 
 /**
@@ -882,7 +893,9 @@ void scc_lbox_config_default(struct SccLboxConfig *out);
 /**
  * Creates a simulation from `config` (validated field by field) into `*out`.
  * Returns SCC_INVALID_ARGUMENT for NULL or non-physical values, SCC_OUT_OF_RANGE for a
- * particle spacing too coarse for the apparatus.
+ * particle spacing too coarse for the apparatus, or so fine that the run would make more than
+ * `max_particles` particles (the message gives the estimate of particles and memory), or for a
+ * gate lift time in (0, 0.05) s. Nothing is allocated for a refused configuration.
  *
  * # Safety
  * `config` must be NULL or point to an `SccLboxConfig`; `out` NULL or writable.
@@ -890,27 +903,54 @@ void scc_lbox_config_default(struct SccLboxConfig *out);
 enum SccStatus scc_lbox_new(const struct SccLboxConfig *config, struct SccLbox **out);
 
 /**
- * Frees a simulation (NULL-safe).
+ * Frees a simulation. NULL is ignored; a handle that is not live (already freed, or not
+ * made by `scc_lbox_new`) is ignored too and described by `scc_last_error`. A run another
+ * thread is advancing is freed when that call returns.
  *
  * # Safety
- * `lbox` must be NULL or a handle from `scc_lbox_new`, not used afterwards.
+ * Any value may be passed; only live handles are acted on.
  */
 void scc_lbox_free(struct SccLbox *lbox);
 
 /**
- * Advances the simulation to time `t_end` (s). A blow-up returns SCC_NOT_CONVERGED and leaves
- * the last valid state; the handle can still be observed and freed.
+ * Advances the simulation to time `t_end` (s). All or nothing: on any failure the run is
+ * exactly as it was before the call (observation and saved state alike). A blow-up returns
+ * SCC_NOT_CONVERGED; `t_end` before the current time SCC_INVALID_ARGUMENT (equal to it does
+ * nothing); a call stopped by `scc_lbox_cancel` or by a budget of `scc_lbox_set_budget`
+ * returns SCC_CANCELLED. A communication step shorter than the solver's minimum step (1e-8 s)
+ * is not an error: the particles catch up in the next call.
  *
  * # Safety
- * `lbox` must be NULL or a live handle.
+ * Any value may be passed as `lbox`; only live handles are acted on.
  */
 enum SccStatus scc_lbox_advance(struct SccLbox *lbox, double t_end);
+
+/**
+ * Cancels the `scc_lbox_advance` running on `lbox` in another thread (or, if none is
+ * running, the next one): it returns SCC_CANCELLED within one solver step and leaves the run
+ * as it was before that call. The one call that may be made while another thread uses the
+ * handle.
+ *
+ * # Safety
+ * Any value may be passed; only live handles are acted on.
+ */
+enum SccStatus scc_lbox_cancel(const struct SccLbox *lbox);
+
+/**
+ * Limits every later `scc_lbox_advance` call on `lbox`: at most `max_wall_time` seconds of
+ * wall-clock time and `max_steps` solver steps per call (0 for either: no limit, the
+ * default). A call over budget returns SCC_CANCELLED and leaves the run as before it.
+ *
+ * # Safety
+ * Any value may be passed as `lbox`; only live handles are acted on.
+ */
+enum SccStatus scc_lbox_set_budget(struct SccLbox *lbox, double max_wall_time, uint64_t max_steps);
 
 /**
  * Writes the latest measurements to `*out`.
  *
  * # Safety
- * `lbox` must be NULL or a live handle; `out` NULL or writable.
+ * Any value may be passed as `lbox`; only live handles are acted on. `out` NULL or writable.
  */
 enum SccStatus scc_lbox_observe(const struct SccLbox *lbox, struct SccLboxObservation *out);
 

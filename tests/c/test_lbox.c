@@ -27,6 +27,23 @@ int main(void) {
   CHECK(scc_lbox_advance(lbox, NAN) == SCC_INVALID_ARGUMENT);
   CHECK(strstr(scc_last_error(), "t_end") != NULL);
   CHECK(scc_lbox_observe(lbox, NULL) == SCC_INVALID_ARGUMENT);
+  CHECK(scc_lbox_advance(lbox, 0.05) == SCC_INVALID_ARGUMENT && strstr(scc_last_error(), "backwards"));
+
+  /* A budget of 2 steps stops the next call, which then changes nothing. */
+  CHECK(scc_lbox_set_budget(lbox, 0.0, 2) == SCC_OK);
+  SccLboxObservation before = o;
+  CHECK(scc_lbox_advance(lbox, 0.2) == SCC_CANCELLED);
+  CHECK(scc_lbox_observe(lbox, &o) == SCC_OK);
+  CHECK(o.time == before.time && o.flow_front == before.flow_front && o.h1 == before.h1);
+  CHECK(o.h2 == before.h2 && o.kinetic_energy == before.kinetic_energy);
+  CHECK(o.volume_error == before.volume_error && o.stopped == before.stopped);
+  CHECK(scc_lbox_cancel(lbox) == SCC_OK);
+  CHECK(scc_lbox_set_budget(lbox, 0.0, 0) == SCC_OK);
+  CHECK(scc_lbox_advance(lbox, 0.2) == SCC_CANCELLED && strstr(scc_last_error(), "cancelled"));
+  CHECK(scc_lbox_advance(lbox, 0.2) == SCC_OK);
+  scc_lbox_free(lbox);
+  /* A freed handle is refused, never dereferenced. */
+  CHECK(scc_lbox_observe(lbox, &o) == SCC_INVALID_ARGUMENT && strstr(scc_last_error(), "live handle"));
   scc_lbox_free(lbox);
 
   /* Refusals: the handle stays NULL and the message names the field. */
@@ -53,6 +70,12 @@ int main(void) {
   CHECK(none == NULL);
   CHECK(scc_lbox_advance(NULL, 1.0) == SCC_INVALID_ARGUMENT);
   CHECK(scc_lbox_observe(NULL, &o) == SCC_INVALID_ARGUMENT);
+  CHECK(scc_lbox_cancel(NULL) == SCC_INVALID_ARGUMENT);
+  /* A spacing that would make billions of particles is refused with its estimate. */
+  bad = config;
+  bad.particle_spacing = 1e-6;
+  CHECK(scc_lbox_new(&bad, &none) == SCC_OUT_OF_RANGE && strstr(scc_last_error(), "max_particles"));
+  CHECK(none == NULL);
   scc_lbox_free(NULL);
   return check_report("test_lbox");
 }

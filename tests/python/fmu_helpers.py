@@ -87,7 +87,8 @@ class SccLboxConfig(ctypes.Structure):
         ("bars", ctypes.c_int32), ("bar_diameter", ctypes.c_double), ("bar_x", ctypes.c_double),
         ("particle_spacing", ctypes.c_double), ("dimension", ctypes.c_int32), ("aggregates", ctypes.c_int32),
         ("seed", ctypes.c_uint32), ("regularisation", ctypes.c_double), ("wall_friction", ctypes.c_double),
-        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32)]
+        ("end_time", ctypes.c_double), ("gate_profile", ctypes.c_int32), ("stop_when_at_rest", ctypes.c_int32),
+        ("max_particles", ctypes.c_uint32)]
 
 
 class SccLboxObservation(ctypes.Structure):
