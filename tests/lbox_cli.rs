@@ -212,8 +212,10 @@ fn validate_prints_and_writes_the_table_for_a_subset_of_mixes() {
 
 #[test]
 fn bad_arguments_are_named_and_exit_2() {
-    let cases: [(&[&str], &str); 12] = [
+    let cases: [(&[&str], &str); 14] = [
         (&["lbox", "run", "--mix", "99Z"], "--mix 99Z"),
+        (&["lbox", "run", "--spacing", "1mm"], "max_particles"),
+        (&["lbox", "run", "--gate-lift-time", "1ms"], "--gate-lift-time"),
         (&["lbox", "run", "--viscosity", "-1"], "--viscosity"),
         (&["lbox", "run", "--yield-stress", "abc"], "--yield-stress"),
         (&["lbox", "run", "--spacing", "50mm"], "--spacing"),

@@ -46,7 +46,7 @@ pub struct SccLboxConfig {
     pub plastic_viscosity: f64,
     /// Mix density, kg/m^3 (2310).
     pub density: f64,
-    /// Time the gate takes to rise fully, s (0: instantaneous).
+    /// Time the gate takes to rise fully, s: 0 (instantaneous) or at least 0.05 s.
     pub gate_lift_time: f64,
     /// Number of 12 mm bars: 0, 2 (59 mm gaps) or 3 (41 mm gaps).
     pub bars: i32,

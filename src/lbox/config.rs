@@ -60,7 +60,8 @@ pub struct LboxConfig {
     pub density: f64,
     /// Papanastasiou regularisation exponent m of Eq. 3.5, s.
     pub regularisation: f64,
-    /// Time for the gate to rise fully, s (0: instantaneous release).
+    /// Time for the gate to rise fully, s: 0 (instantaneous release) or at least
+    /// [`MIN_GATE_LIFT_TIME`].
     pub gate_lift_time: f64,
     /// Shape of the lift.
     pub gate_profile: LiftProfile,

@@ -138,6 +138,11 @@ pub struct SceneArgs {
     /// Show the progress line on stderr even when it is not a terminal.
     #[arg(long)]
     progress: bool,
+    /// Most particles (fluid and walls) a run may make; a finer spacing is refused with the
+    /// estimate of particles and memory before anything is allocated [default: 2000000,
+    /// about 9 GB in 3D].
+    #[arg(long)]
+    max_particles: Option<usize>,
 }
 
 impl SceneArgs {
@@ -166,6 +171,7 @@ impl SceneArgs {
             regularisation: self.regularisation.unwrap_or(d.regularisation),
             seed: self.seed.unwrap_or(d.seed),
             spacing: spacing.unwrap_or(d.spacing),
+            max_particles: self.max_particles.unwrap_or(d.max_particles),
             ..d
         })
     }
@@ -289,6 +295,7 @@ fn name_flag(message: String) -> String {
         ("aggregates", "--aggregates"),
         ("dimension", "--dim"),
         ("density", "--density"),
+        ("max_particles", "--max-particles"),
     ];
     match FLAGS.iter().find(|(field, _)| message.contains(field)) {
         Some((_, flag)) => format!("{flag}: {message}"),
