@@ -11,7 +11,7 @@
   <CoSimulation modelIdentifier="SccLBox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true"
     canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true"
     providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="false"
-    canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false" maxOutputDerivativeOrder="0"/>
+    canReturnEarlyAfterIntermediateUpdate="true" providesIntermediateUpdate="true" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>

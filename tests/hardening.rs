@@ -496,3 +496,68 @@ fn a_restored_run_with_a_stone_outside_the_box_is_refused() {
         assert!(e.message().contains("aggregate"), "{e}");
     }
 }
+
+/// Intermediate updates seen by the FMI 3 callback below, and after how many it asks to
+/// return early.
+static UPDATES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+const EARLY_AFTER: usize = 20;
+
+unsafe extern "C" fn ask_early_return(
+    _env: *mut std::ffi::c_void,
+    _time: f64,
+    _set_requested: bool,
+    get_allowed: bool,
+    _step_finished: bool,
+    can_return_early: bool,
+    early_return_requested: *mut bool,
+    _early_return_time: *mut f64,
+) {
+    assert!(!get_allowed && can_return_early);
+    let n = UPDATES.fetch_add(1, Ordering::SeqCst) + 1;
+    // SAFETY: the FMU passes a writable flag.
+    unsafe { *early_return_requested = n == EARLY_AFTER };
+}
+
+// 11, FMI 3: its equivalent of cancelling a step is the importer's early-return request
+#[test]
+fn fmi3_early_return_requested_by_the_importer_ends_a_long_step_with_nothing_committed() {
+    use scc::fmi::fmi3::*;
+    let token = CString::new(LBOX_TOKEN).unwrap();
+    // SAFETY: valid strings and callback; early return allowed.
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"h".as_ptr(),
+            token.as_ptr(),
+            null(),
+            false,
+            false,
+            false,
+            true,
+            null(),
+            0,
+            null_mut(),
+            None,
+            Some(ask_early_return),
+        )
+    };
+    assert!(!c.is_null());
+    // SAFETY: a live instance and matching lengths.
+    unsafe {
+        assert_eq!(fmi3SetInt32(c, &vr::DIMENSION, 1, &2, 1), 0);
+        let (refs, values) = ([vr::PARTICLE_SPACING, vr::GATE_LIFT_TIME], [0.025, 0.0]);
+        assert_eq!(fmi3SetFloat64(c, refs.as_ptr(), 2, values.as_ptr(), 2), 0);
+        assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), 0);
+        assert_eq!(fmi3ExitInitializationMode(c), 0);
+        let (mut event, mut terminate, mut early, mut last) = (true, true, false, -1.0);
+        let status =
+            fmi3DoStep(c, 0.0, 1e6, true, &mut event, &mut terminate, &mut early, &mut last);
+        assert_eq!(status, 0, "an early return is not a failure");
+        assert!(early && !terminate && last == 0.0, "early {early}, last {last}");
+        assert_eq!(UPDATES.load(Ordering::SeqCst), EARLY_AFTER);
+        let status =
+            fmi3DoStep(c, 0.0, 0.01, true, &mut event, &mut terminate, &mut early, &mut last);
+        assert_eq!(status, 0);
+        assert!(!early && (last - 0.01).abs() < 1e-15, "a short step completes");
+        fmi3FreeInstance(c);
+    }
+}

@@ -391,6 +391,7 @@ pub unsafe extern "C" fn scc_lbox_set_budget(
             cancel: Some(run.cancel.clone()),
             max_wall_time: (max_wall_time > 0.0).then_some(wall),
             max_steps: (max_steps > 0).then_some(max_steps),
+            poll: None,
         });
         Ok(())
     })

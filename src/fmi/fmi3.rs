@@ -70,6 +70,39 @@ fn refuse_instantiation(
     std::ptr::null_mut()
 }
 
+/// FMI 3.0's fmi3IntermediateUpdateCallback.
+pub type Fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
+    instance_environment: *mut c_void,
+    intermediate_update_time: f64,
+    intermediate_variable_set_requested: bool,
+    intermediate_variable_get_allowed: bool,
+    intermediate_step_finished: bool,
+    can_return_early: bool,
+    early_return_requested: *mut bool,
+    early_return_time: *mut f64,
+) -> ();
+
+/// The importer's intermediate update as the model's early-return request: asked at every
+/// measurement of a step (5 ms of simulated time), with no variable access allowed during the
+/// callback (the step holds the instance). A requested early return ends the step with the
+/// state as before it, so `lastSuccessfulTime` is the step's start whatever time was asked.
+fn early_return_poll(
+    update: Fmi3IntermediateUpdateCallback,
+    env: *mut c_void,
+) -> crate::lbox::simulation::EarlyReturnPoll {
+    // The environment is the importer's opaque pointer, handed back unchanged on the thread
+    // that runs the step; it is never dereferenced here.
+    let env = env as usize;
+    crate::lbox::simulation::EarlyReturnPoll(std::sync::Arc::new(move |time: f64| {
+        let (mut requested, mut at) = (false, time);
+        // SAFETY: the importer's callback takes these arguments; the out-pointers are ours.
+        unsafe {
+            update(env as *mut c_void, time, false, false, true, true, &mut requested, &mut at)
+        };
+        requested
+    }))
+}
+
 /// Creates a Co-Simulation instance; NULL (with a log line) for a wrong instantiation token.
 ///
 /// # Safety
@@ -82,12 +115,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _visible: bool,
     logging_on: bool,
     event_mode_used: bool,
-    _early_return_allowed: bool,
+    early_return_allowed: bool,
     _required_intermediate_variables: *const u32,
     _n_required_intermediate_variables: usize,
     instance_environment: *mut c_void,
     log_message: Option<Fmi3LogMessageCallback>,
-    _intermediate_update: *const c_void,
+    intermediate_update: Option<Fmi3IntermediateUpdateCallback>,
 ) -> Fmi3Instance {
     catch_unwind(AssertUnwindSafe(|| {
         let env = instance_environment;
@@ -117,8 +150,11 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 None => eprintln!("{category:?}: {}", message.to_string_lossy()),
             }
         };
-        let inst = Instance::new(&name, factory, Box::new(log), logging_on);
+        let mut inst = Instance::new(&name, factory, Box::new(log), logging_on);
         inst.log(Status::Ok, "logEvents", &format!("instantiated; resources at {resources:?}"));
+        if early_return_allowed && let Some(update) = intermediate_update {
+            inst.attach_early_return(early_return_poll(update, env));
+        }
         cabi::into_handle(inst)
     }))
     .unwrap_or_else(|_| {
@@ -551,7 +587,12 @@ pub unsafe extern "C" fn fmi3DoStep(
     last_successful_time: *mut f64,
 ) -> CStatus {
     with_instance("fmi3DoStep", instance, |inst| {
-        let status = inst.do_step(current_communication_point, communication_step_size);
+        let mut status = inst.do_step(current_communication_point, communication_step_size);
+        // A step the importer asked to end early is an early return, not a failure.
+        let returned_early = status == Status::Discard && inst.returned_early();
+        if returned_early {
+            status = Status::Ok;
+        }
         // SAFETY: each out-pointer is NULL or writable per the contract.
         unsafe {
             if let Some(p) = event_handling_needed.as_mut() {
@@ -561,7 +602,7 @@ pub unsafe extern "C" fn fmi3DoStep(
                 *p = inst.terminated();
             }
             if let Some(p) = early_return.as_mut() {
-                *p = false;
+                *p = returned_early;
             }
             if let Some(p) = last_successful_time.as_mut() {
                 *p = inst.time();
@@ -592,7 +633,7 @@ mod tests {
                 0,
                 std::ptr::null_mut(),
                 None,
-                std::ptr::null(),
+                None,
             )
         }
     }
@@ -648,7 +689,7 @@ mod tests {
                 0,
                 std::ptr::null_mut(),
                 None,
-                std::ptr::null(),
+                None,
             )
         };
         assert!(null.is_null());

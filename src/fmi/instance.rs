@@ -172,6 +172,10 @@ pub struct Instance {
     pub states: StateRegistry,
     /// The host's cancel flag, given to every model this instance holds.
     cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// The host's early-return request (FMI 3), given to every model this instance holds.
+    early_return: Option<crate::lbox::simulation::EarlyReturnPoll>,
+    /// Whether the last step was cancelled or returned early (state as before it).
+    returned_early: bool,
 }
 
 impl Instance {
@@ -195,7 +199,20 @@ impl Instance {
             terminated: false,
             states: StateRegistry::default(),
             cancel: None,
+            early_return: None,
+            returned_early: false,
         }
+    }
+
+    /// Gives the model (and every model it is replaced by) the host's early-return request.
+    pub fn attach_early_return(&mut self, poll: crate::lbox::simulation::EarlyReturnPoll) {
+        self.model.attach_early_return(Some(poll.clone()));
+        self.early_return = Some(poll);
+    }
+
+    /// Whether the last `do_step` was cancelled or returned early, its state unchanged.
+    pub fn returned_early(&self) -> bool {
+        self.returned_early
     }
 
     /// Gives the model (and every model it is replaced by: reset, restored states) the flag
@@ -209,6 +226,9 @@ impl Instance {
         self.model = model;
         if let Some(flag) = &self.cancel {
             self.model.attach_cancel(flag.clone());
+        }
+        if self.early_return.is_some() {
+            self.model.attach_early_return(self.early_return.clone());
         }
     }
 
@@ -420,6 +440,7 @@ impl Instance {
                  experiment"
             ));
         }
+        self.returned_early = false;
         match self.model.do_step(now, h) {
             Ok(()) => Status::Ok,
             Err(StepFailure::Discard(why)) => {
@@ -432,6 +453,7 @@ impl Instance {
                 self.error(&why)
             }
             Err(StepFailure::Cancelled(why)) => {
+                self.returned_early = true;
                 self.log(Status::Discard, "logStatusDiscard", &why);
                 Status::Discard
             }

@@ -10,7 +10,7 @@ use super::model::{ArrayVariable, CoSimModel, StepFailure, Value, Variable};
 use crate::error::check;
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::lbox::simulation::{Lbox, RunControl};
+use crate::lbox::simulation::{EarlyReturnPoll, Lbox, RunControl};
 use crate::{Error, Result};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -26,6 +26,7 @@ pub struct LboxFmu {
     time: f64,
     inputs_changed: bool,
     cancel: Option<Arc<AtomicBool>>,
+    early_return: Option<EarlyReturnPoll>,
 }
 
 /// A fresh model with the start values of modelDescription.xml.
@@ -36,10 +37,20 @@ pub fn factory() -> Box<dyn CoSimModel> {
         time: 0.0,
         inputs_changed: false,
         cancel: None,
+        early_return: None,
     })
 }
 
 impl LboxFmu {
+    /// What the host may stop a step with: its cancel flag and its early-return request.
+    fn control(&self) -> RunControl {
+        RunControl {
+            cancel: self.cancel.clone(),
+            poll: self.early_return.clone(),
+            ..RunControl::default()
+        }
+    }
+
     /// Applies one value to the configuration, checking what it can alone (type, sign);
     /// [`CoSimModel::set_all`] validates the whole configuration after.
     fn apply(&mut self, reference: u32, value: Value) -> Result<()> {
@@ -211,7 +222,7 @@ impl CoSimModel for LboxFmu {
             )));
         }
         let mut run = Lbox::new(self.config.clone())?;
-        run.set_control(RunControl { cancel: self.cancel.clone(), ..RunControl::default() });
+        run.set_control(self.control());
         self.run = Some(run);
         self.time = 0.0;
         self.inputs_changed = false;
@@ -255,10 +266,19 @@ impl CoSimModel for LboxFmu {
     }
 
     fn attach_cancel(&mut self, flag: Arc<AtomicBool>) {
-        if let Some(run) = self.run.as_mut() {
-            run.set_control(RunControl { cancel: Some(flag.clone()), ..RunControl::default() });
-        }
         self.cancel = Some(flag);
+        let control = self.control();
+        if let Some(run) = self.run.as_mut() {
+            run.set_control(control);
+        }
+    }
+
+    fn attach_early_return(&mut self, poll: Option<EarlyReturnPoll>) {
+        self.early_return = poll;
+        let control = self.control();
+        if let Some(run) = self.run.as_mut() {
+            run.set_control(control);
+        }
     }
 
     fn save(&self) -> Vec<u8> {
@@ -317,7 +337,14 @@ impl CoSimModel for LboxFmu {
             }
             .validate()?;
         }
-        Ok(Box::new(LboxFmu { config, run, time, inputs_changed, cancel: None }))
+        Ok(Box::new(LboxFmu {
+            config,
+            run,
+            time,
+            inputs_changed,
+            cancel: None,
+            early_return: None,
+        }))
     }
 }
 

@@ -127,4 +127,7 @@ pub trait CoSimModel {
     /// The flag the host raises to cancel a running step (`fmi2CancelStep`); a model whose
     /// steps are short may ignore it.
     fn attach_cancel(&mut self, _flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {}
+    /// The host's early-return request of FMI 3 (its intermediate update callback), asked
+    /// with the simulated time during a step; a model whose steps are short may ignore it.
+    fn attach_early_return(&mut self, _poll: Option<crate::lbox::simulation::EarlyReturnPoll>) {}
 }

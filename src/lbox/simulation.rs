@@ -54,6 +54,19 @@ pub struct RunControl {
     pub max_wall_time: Option<Duration>,
     /// Most solver steps one call may take.
     pub max_steps: Option<u64>,
+    /// Asked at every measurement (each [`SAMPLE_INTERVAL`] of simulated time) whether the
+    /// host wants the call to return early (FMI 3's intermediate update); true stops it.
+    pub poll: Option<EarlyReturnPoll>,
+}
+
+/// A host's early-return request, asked with the simulated time reached.
+#[derive(Clone)]
+pub struct EarlyReturnPoll(pub Arc<dyn Fn(f64) -> bool + Send + Sync>);
+
+impl std::fmt::Debug for EarlyReturnPoll {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EarlyReturnPoll")
+    }
 }
 
 impl RunControl {
@@ -461,6 +474,15 @@ impl Lbox {
             }
             self.measure()?;
             progress(&self.observation);
+            if let Some(poll) = &self.control.poll
+                && self.time < t_end - 1e-12
+                && (poll.0)(self.time)
+            {
+                return Err(Error::Cancelled(format!(
+                    "the host asked for an early return at t = {} s",
+                    self.time
+                )));
+            }
         }
         Ok(())
     }
