@@ -326,7 +326,7 @@ typedef struct SccLboxConfig {
    */
   double density;
   /**
-   * Time the gate takes to rise fully, s (0: instantaneous).
+   * Time the gate takes to rise fully, s: 0 (instantaneous) or at least 0.05 s.
    */
   double gate_lift_time;
   /**
