@@ -561,3 +561,38 @@ fn fmi3_early_return_requested_by_the_importer_ends_a_long_step_with_nothing_com
         fmi3FreeInstance(c);
     }
 }
+
+/// Found by the FMI state machine (tests/python/test_fmu_state_machine.py): aggregates and a
+/// 2D slice were each accepted when set, and the pair refused only at initialisation.
+#[test]
+fn aggregates_in_the_2d_slice_are_refused_when_set_not_at_initialisation() {
+    let token = CString::new(LBOX_TOKEN).unwrap();
+    // SAFETY: valid strings; NULL callbacks.
+    let c = unsafe { fmi2Instantiate(c"h".as_ptr(), 1, token.as_ptr(), null(), null(), 0, 0) };
+    let on = 1;
+    // SAFETY: one value each.
+    unsafe {
+        assert_eq!(fmi2SetBoolean(c, &vr::AGGREGATES, 1, &on), FMI2_OK, "3D by default");
+        assert_eq!(fmi2SetInteger(c, &vr::DIMENSION, 1, &2), FMI2_ERROR);
+        let mut dimension = 0;
+        assert_eq!(fmi2GetInteger(c, &vr::DIMENSION, 1, &mut dimension), FMI2_OK);
+        assert_eq!(dimension, 3);
+    }
+    free(c);
+    let low = LboxConfig { aggregates: true, density: 300.0, ..Default::default() };
+    assert!(low.validate().is_err(), "too light a mix for the aggregate classes");
+}
+
+/// Found by the FMI state machine: a state taken before initialisation with a start time
+/// other than 0 was refused by the library's own deserialiser.
+#[test]
+fn a_state_taken_before_initialisation_round_trips_whatever_the_start_time() {
+    let c = fmu();
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 1.0, 0, 0.0), FMI2_OK);
+    let bytes = serialized(c);
+    assert_eq!(deserialize(c, &bytes), FMI2_OK);
+    assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
+    let bytes = serialized(c);
+    assert_eq!(deserialize(c, &bytes), FMI2_OK);
+    free(c);
+}

@@ -588,7 +588,11 @@ impl Instance {
         }
         let model = self.model.load(model).map_err(|e| fail(&e.to_string()))?;
         let now = model.time();
-        if !(now >= start_time && (stop.is_nan() || now <= stop + 1e-9 * (1.0 + stop.abs()))) {
+        // Before initialisation the model's clock has not been set to the start time yet.
+        let running = matches!(phase, Phase::StepMode | Phase::Terminated);
+        if running
+            && !(now >= start_time && (stop.is_nan() || now <= stop + 1e-9 * (1.0 + stop.abs())))
+        {
             return Err(fail(&format!(
                 "model time {now} s lies outside the experiment [{start_time}, {stop}] s"
             )));

@@ -165,6 +165,9 @@ impl LboxConfig {
                 )));
             }
         }
+        if self.aggregates {
+            self.validate_aggregates()?;
+        }
         if self.max_particles == 0 {
             return Err(crate::Error::InvalidArgument("max_particles must be positive".into()));
         }
@@ -182,6 +185,34 @@ impl LboxConfig {
                 size.bytes,
                 self.max_particles
             )));
+        }
+        Ok(())
+    }
+
+    /// What tracking coarse aggregates needs, checked with the rest of the configuration so
+    /// that a set accepted now cannot fail at initialisation: the 3D model (the sections cut
+    /// the width), a mix dense enough to hold the thesis's aggregate classes with a mortar of
+    /// positive density, and a filled hopper at least two of the largest stones across in
+    /// each direction (random placement jams in a narrower one).
+    fn validate_aggregates(&self) -> Result<()> {
+        if self.dimension != 3 {
+            return Err(crate::Error::InvalidArgument(
+                "aggregates need the 3D model (dimension 3): the sections cut the width".into(),
+            ));
+        }
+        let classes = crate::lbox::aggregates::thesis_classes();
+        crate::lbox::aggregates::population(&classes, self.geometry.fill_volume(), self.density)?;
+        let largest = classes.iter().map(|c| c.diameter).fold(0.0, f64::max);
+        let g = &self.geometry;
+        for (name, length) in
+            [("hopper_length", g.hopper_length), ("width", g.width), ("fill_height", g.fill_height)]
+        {
+            if length < 2.0 * largest {
+                return Err(crate::Error::OutOfRange(format!(
+                    "aggregates of {} mm do not fit a hopper {name} of {length} m",
+                    largest * 1e3
+                )));
+            }
         }
         Ok(())
     }

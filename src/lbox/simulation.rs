@@ -244,11 +244,6 @@ impl Lbox {
             settings.cross_width = 0.5 * geometry.width;
         }
         let stones = if config.aggregates {
-            if config.dimension != 3 {
-                return Err(Error::InvalidArgument(
-                    "aggregates need the 3D model (dimension 3): the sections cut the width".into(),
-                ));
-            }
             let classes = thesis_classes();
             let population = crate::lbox::aggregates::population(
                 &classes,

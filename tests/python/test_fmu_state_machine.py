@@ -145,6 +145,27 @@ class Quiet:
         return " | ".join(m for _, m in self.messages)
 
 
+# FMI 2 messages reach the Quiet of the instance that logged them through one set of callbacks
+# for the whole process. fmpy's C proxy (addLoggerProxy) keeps the Python logger it wraps in a
+# single global, so callbacks made per instance and then collected would leave every later
+# FMI 2 instance of the process (other test files included) logging into freed memory.
+_SINKS = {}
+
+
+def _fmi2_dispatch(env, name, status, category, message):
+    sink = _SINKS.get(name.decode(errors="replace") if name else "")
+    if sink is not None:
+        sink.fmi2(env, name, status, category, message)
+
+
+_FMI2_CALLBACKS = fmi2CallbackFunctions()
+_FMI2_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_fmi2_dispatch)
+_FMI2_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FMI2_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+if addLoggerProxy is not None:
+    addLoggerProxy(ctypes.byref(_FMI2_CALLBACKS))
+
+
 def instantiate(env, name):
     """An instance of the session's extracted FMU, logging into a Quiet."""
     cls = FMU3Slave if env.fmi3 else FMU2Slave
@@ -154,14 +175,8 @@ def instantiate(env, name):
     if env.fmi3:
         fmu.instantiate(logMessage=log.fmi3)
     else:
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(log.fmi2)
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        if addLoggerProxy is not None:
-            addLoggerProxy(ctypes.byref(callbacks))
-        log.callbacks = callbacks  # kept alive with the instance
-        fmu.instantiate(callbacks=callbacks)
+        _SINKS[name] = log
+        fmu.instantiate(callbacks=_FMI2_CALLBACKS)
     return fmu, log
 
 
