@@ -37,7 +37,7 @@ import pytest
 from hypothesis import HealthCheck, seed, settings, strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, rule, run_state_machine_as_test
 from fmpy import calloc, extract, free, read_model_description
-from fmpy.fmi1 import FMICallException
+from fmpy.fmi1 import FMICallException, printLogMessage
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.fmi3 import FMU3Slave
@@ -147,8 +147,11 @@ class Quiet:
 
 # FMI 2 messages reach the Quiet of the instance that logged them through one set of callbacks
 # for the whole process. fmpy's C proxy (addLoggerProxy) keeps the Python logger it wraps in a
-# single global, so callbacks made per instance and then collected would leave every later
-# FMI 2 instance of the process (other test files included) logging into freed memory.
+# single global, shared by every FMI 2 instance of the process, fmpy's default callbacks
+# included: callbacks made per instance and then collected would leave every later instance
+# (other test files too) logging into freed memory, and a logger that kept only this file's
+# messages would silence the others. So messages of instances this file did not make go on
+# to fmpy's own printer, as before this module was imported.
 _SINKS = {}
 
 
@@ -156,6 +159,8 @@ def _fmi2_dispatch(env, name, status, category, message):
     sink = _SINKS.get(name.decode(errors="replace") if name else "")
     if sink is not None:
         sink.fmi2(env, name, status, category, message)
+    else:
+        printLogMessage(env, name, status, category, message)
 
 
 _FMI2_CALLBACKS = fmi2CallbackFunctions()
@@ -234,7 +239,7 @@ class Env:
                                              for vr in vrs[:2]] + UNKNOWN_VRS
                          for t in ("Real", "Integer", "Boolean")}
 
-        self.other, self.other_log = instantiate(self, "other")
+        self.other, self.other_log = instantiate(self, "scc-fsm-other")
         api = Api(self.other, self.fmi3)
         self.pool = []     # (bytes, meta, snapshot) of states serialised by `other`
         self.foreign = []  # pointer values of states live in `other`
@@ -329,7 +334,7 @@ class FmuMachine(RuleBasedStateMachine):
         super().__init__()
         env = self.env
         self.fmi3 = env.fmi3
-        self.fmu, self.log = instantiate(env, "machine")
+        self.fmu, self.log = instantiate(env, "scc-fsm-machine")
         self.api = Api(self.fmu, self.fmi3)
         self.phase, self.start, self.stop, self.terminated = INSTANTIATED, 0.0, None, False
         self.live = {}    # pointer value -> Saved
