@@ -17,6 +17,9 @@
 
 use std::ffi::CStr;
 
+mod ffi_common;
+use ffi_common::request_of;
+
 use proptest::prelude::*;
 use proptest::strategy::BoxedStrategy;
 use scc::ffi::SccStatus::{self, *};
@@ -228,28 +231,6 @@ fn beam_of(v: &[f64]) -> SccBeam {
 
 fn law_of(v: &[f64]) -> SccBilinear {
     SccBilinear { f_t: v[0], a1: v[1], a2: v[2], b2: v[3] }
-}
-
-fn request_of(v: &[f64], law: u32, solids: u32) -> SccMixDesignRequest {
-    SccMixDesignRequest {
-        target_strength: v[0],
-        target_viscosity: v[1],
-        water: v[2],
-        sp_fraction: v[3],
-        ggbs_fraction: v[4],
-        air_volume: v[5],
-        w_cm: v[6],
-        paste_viscosity: v[7],
-        t1: v[8],
-        t2: v[9],
-        t3: v[10],
-        cementitious: v[11],
-        limestone_powder: v[12],
-        fine: v[13],
-        coarse: v[14],
-        strength_law: law,
-        solids,
-    }
 }
 
 /// Ordinary ranges of a design request: strength, viscosity, water, SP, ggbs, air, w/cm (0:

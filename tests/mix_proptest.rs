@@ -1,6 +1,9 @@
 //! No input at all makes an exported mix function panic (SCC_INTERNAL_ERROR).
 
 use proptest::prelude::*;
+
+mod ffi_common;
+use ffi_common::request_of;
 use scc::ffi::SccStatus;
 use scc::ffi::mix::*;
 
@@ -34,26 +37,8 @@ fn mix() -> impl Strategy<Value = SccMix> {
 
 fn request() -> impl Strategy<Value = SccMixDesignRequest> {
     (proptest::array::uniform15(any_f64()), 0u32..6, 0u32..6).prop_map(|(v, law, solids)| {
-        SccMixDesignRequest {
-            target_strength: v[0],
-            target_viscosity: v[1],
-            water: v[2],
-            sp_fraction: v[3],
-            ggbs_fraction: v[4],
-            air_volume: v[5],
-            w_cm: v[6],
-            paste_viscosity: v[7],
-            t1: v[8],
-            t2: v[9],
-            t3: v[10],
-            cementitious: v[11],
-            limestone_powder: v[12],
-            fine: v[13],
-            coarse: v[14],
-            strength_law: law,
-            // The chart mode computes a whole chart: keep it to a few cases below.
-            solids: if solids == 2 { 0 } else { solids },
-        }
+        // The chart mode computes a whole chart: keep it to a few cases below.
+        request_of(&v, law, if solids == 2 { 0 } else { solids })
     })
 }
 
