@@ -18,7 +18,7 @@
 use std::ffi::CStr;
 
 mod ffi_common;
-use ffi_common::request_of;
+use ffi_common::{edge, request_of};
 
 use proptest::prelude::*;
 use proptest::strategy::BoxedStrategy;
@@ -41,25 +41,6 @@ fn cases(default: u32) -> u32 {
 
 fn config(default: u32) -> ProptestConfig {
     ProptestConfig { cases: cases(default), failure_persistence: None, ..ProptestConfig::default() }
-}
-
-fn edge() -> BoxedStrategy<f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(5e-324),
-        Just(f64::MIN_POSITIVE),
-        Just(1e300),
-        Just(f64::MAX),
-        Just(-f64::MAX),
-        Just(-1.0),
-        Just(-1e-3),
-        any::<f64>(),
-    ]
-    .boxed()
 }
 
 /// One value per range, ordinary (uniform in the range; `(x, x)` is x itself), with up to three

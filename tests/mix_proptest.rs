@@ -3,23 +3,12 @@
 use proptest::prelude::*;
 
 mod ffi_common;
-use ffi_common::request_of;
+use ffi_common::{edge, request_of};
 use scc::ffi::SccStatus;
 use scc::ffi::mix::*;
 
 fn any_f64() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(f64::MIN_POSITIVE),
-        Just(f64::MAX),
-        -1e6..1e6f64,
-        0.0..2.0f64,
-        any::<f64>(),
-    ]
+    prop_oneof![edge(), -1e6..1e6f64, 0.0..2.0f64]
 }
 
 fn mix() -> impl Strategy<Value = SccMix> {
