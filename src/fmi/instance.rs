@@ -9,6 +9,7 @@ use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::model::{Causality, CoSimModel, StepFailure, Value, VarType, Variable};
+use crate::lbox::simulation::RunControl;
 
 /// Status of an FMI call; the numeric values are those of fmi2Status and fmi3Status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -71,7 +72,7 @@ pub struct SavedState {
 /// refused too. Nothing the importer passes is ever dereferenced.
 #[derive(Default)]
 pub struct StateRegistry {
-    live: HashMap<usize, Box<SavedState>>,
+    live: HashMap<usize, SavedState>,
 }
 
 static NEXT_STATE: AtomicUsize = AtomicUsize::new(1);
@@ -82,13 +83,13 @@ impl StateRegistry {
         // A tag in the low bits keeps the numbers apart from small integers and aligned
         // addresses an importer might pass by mistake.
         let id = (NEXT_STATE.fetch_add(1, Ordering::Relaxed) << 12) | 0x5CC;
-        self.live.insert(id, Box::new(saved));
+        self.live.insert(id, saved);
         id as *mut std::ffi::c_void
     }
 
     /// The state behind `pointer` if this registry handed it out and it is not yet freed.
     pub fn lookup(&mut self, pointer: *mut std::ffi::c_void) -> Option<&mut SavedState> {
-        self.live.get_mut(&(pointer as usize)).map(|b| b.as_mut())
+        self.live.get_mut(&(pointer as usize))
     }
 
     /// Whether `pointer` is a live state of this registry.
@@ -98,12 +99,12 @@ impl StateRegistry {
 
     /// Takes the state behind `pointer` out for a moment (to use it with the instance
     /// borrowed); [`StateRegistry::put_back`] returns it under the same pointer.
-    pub fn take(&mut self, pointer: *mut std::ffi::c_void) -> Option<Box<SavedState>> {
+    pub fn take(&mut self, pointer: *mut std::ffi::c_void) -> Option<SavedState> {
         self.live.remove(&(pointer as usize))
     }
 
     /// Returns a state taken by [`StateRegistry::take`].
-    pub fn put_back(&mut self, pointer: *mut std::ffi::c_void, state: Box<SavedState>) {
+    pub fn put_back(&mut self, pointer: *mut std::ffi::c_void, state: SavedState) {
         self.live.insert(pointer as usize, state);
     }
 
@@ -170,10 +171,9 @@ pub struct Instance {
     terminated: bool,
     /// FMU states handed out by fmi2GetFMUstate / fmi2DeSerializeFMUstate (and FMI 3's).
     pub states: StateRegistry,
-    /// The host's cancel flag, given to every model this instance holds.
-    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
-    /// The host's early-return request (FMI 3), given to every model this instance holds.
-    early_return: Option<crate::lbox::simulation::EarlyReturnPoll>,
+    /// The host's cancel flag and early-return request, given to every model this instance
+    /// holds.
+    control: RunControl,
     /// Whether the last step was cancelled or returned early (state as before it).
     returned_early: bool,
 }
@@ -198,16 +198,15 @@ impl Instance {
             stop_time: None,
             terminated: false,
             states: StateRegistry::default(),
-            cancel: None,
-            early_return: None,
+            control: RunControl::default(),
             returned_early: false,
         }
     }
 
     /// Gives the model (and every model it is replaced by) the host's early-return request.
     pub fn attach_early_return(&mut self, poll: crate::lbox::simulation::EarlyReturnPoll) {
-        self.model.attach_early_return(Some(poll.clone()));
-        self.early_return = Some(poll);
+        self.control.poll = Some(poll);
+        self.model.attach_control(self.control.clone());
     }
 
     /// Whether the last `do_step` was cancelled or returned early, its state unchanged.
@@ -218,18 +217,13 @@ impl Instance {
     /// Gives the model (and every model it is replaced by: reset, restored states) the flag
     /// a host raises to cancel a running step.
     pub fn attach_cancel(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
-        self.model.attach_cancel(flag.clone());
-        self.cancel = Some(flag);
+        self.control.cancel = Some(flag);
+        self.model.attach_control(self.control.clone());
     }
 
     fn replace_model(&mut self, model: Box<dyn CoSimModel>) {
         self.model = model;
-        if let Some(flag) = &self.cancel {
-            self.model.attach_cancel(flag.clone());
-        }
-        if self.early_return.is_some() {
-            self.model.attach_early_return(self.early_return.clone());
-        }
+        self.model.attach_control(self.control.clone());
     }
 
     /// Current phase.

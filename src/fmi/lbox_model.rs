@@ -10,10 +10,8 @@ use super::model::{ArrayVariable, CoSimModel, StepFailure, Value, Variable};
 use crate::error::check;
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::lbox::simulation::{EarlyReturnPoll, Lbox, RunControl};
+use crate::lbox::simulation::{Lbox, RunControl};
 use crate::{Error, Result};
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 /// Version of the serialised model state (bumped with any change of its layout).
 const STATE_VERSION: u32 = 2;
@@ -25,8 +23,8 @@ pub struct LboxFmu {
     run: Option<Lbox>,
     time: f64,
     inputs_changed: bool,
-    cancel: Option<Arc<AtomicBool>>,
-    early_return: Option<EarlyReturnPoll>,
+    /// What the host may stop a step with (cancel flag, early-return request).
+    control: RunControl,
 }
 
 /// A fresh model with the start values of modelDescription.xml.
@@ -36,21 +34,11 @@ pub fn factory() -> Box<dyn CoSimModel> {
         run: None,
         time: 0.0,
         inputs_changed: false,
-        cancel: None,
-        early_return: None,
+        control: RunControl::default(),
     })
 }
 
 impl LboxFmu {
-    /// What the host may stop a step with: its cancel flag and its early-return request.
-    fn control(&self) -> RunControl {
-        RunControl {
-            cancel: self.cancel.clone(),
-            poll: self.early_return.clone(),
-            ..RunControl::default()
-        }
-    }
-
     /// Applies one value to the configuration, checking what it can alone (type, sign);
     /// [`CoSimModel::set_all`] validates the whole configuration after.
     fn apply(&mut self, reference: u32, value: Value) -> Result<()> {
@@ -222,7 +210,7 @@ impl CoSimModel for LboxFmu {
             )));
         }
         let mut run = Lbox::new(self.config.clone())?;
-        run.set_control(self.control());
+        run.set_control(self.control.clone());
         self.run = Some(run);
         self.time = 0.0;
         self.inputs_changed = false;
@@ -265,20 +253,11 @@ impl CoSimModel for LboxFmu {
         Box::new(self.clone())
     }
 
-    fn attach_cancel(&mut self, flag: Arc<AtomicBool>) {
-        self.cancel = Some(flag);
-        let control = self.control();
+    fn attach_control(&mut self, control: RunControl) {
         if let Some(run) = self.run.as_mut() {
-            run.set_control(control);
+            run.set_control(control.clone());
         }
-    }
-
-    fn attach_early_return(&mut self, poll: Option<EarlyReturnPoll>) {
-        self.early_return = poll;
-        let control = self.control();
-        if let Some(run) = self.run.as_mut() {
-            run.set_control(control);
-        }
+        self.control = control;
     }
 
     fn save(&self) -> Vec<u8> {
@@ -337,14 +316,7 @@ impl CoSimModel for LboxFmu {
             }
             .validate()?;
         }
-        Ok(Box::new(LboxFmu {
-            config,
-            run,
-            time,
-            inputs_changed,
-            cancel: None,
-            early_return: None,
-        }))
+        Ok(Box::new(LboxFmu { config, run, time, inputs_changed, control: RunControl::default() }))
     }
 }
 

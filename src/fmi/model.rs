@@ -124,10 +124,8 @@ pub trait CoSimModel {
     fn save(&self) -> Vec<u8>;
     /// A model restored from [`CoSimModel::save`] bytes, possibly of another process.
     fn load(&self, bytes: &[u8]) -> Result<Box<dyn CoSimModel>>;
-    /// The flag the host raises to cancel a running step (`fmi2CancelStep`); a model whose
-    /// steps are short may ignore it.
-    fn attach_cancel(&mut self, _flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {}
-    /// The host's early-return request of FMI 3 (its intermediate update callback), asked
-    /// with the simulated time during a step; a model whose steps are short may ignore it.
-    fn attach_early_return(&mut self, _poll: Option<crate::lbox::simulation::EarlyReturnPoll>) {}
+    /// What the host may stop a running step with: the flag `fmi2CancelStep` raises and FMI 3's
+    /// early-return request (its intermediate update callback). A model whose steps are short
+    /// may ignore it.
+    fn attach_control(&mut self, _control: crate::lbox::simulation::RunControl) {}
 }
