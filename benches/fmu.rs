@@ -6,16 +6,20 @@ use std::ffi::CString;
 use std::time::Instant;
 
 use scc::fmi::fmi2::*;
-use scc::fmi::lbox_variables::vr;
 use scc::fmi::served::LBOX_TOKEN;
 use scc::lbox::config::LboxConfig;
 use scc::lbox::simulation::Lbox;
+
+/// The value reference of an L-box FMU variable, by name.
+fn vr(name: &str) -> u32 {
+    scc::fmi::served::value_reference("SccLBox", name).expect(name)
+}
 
 const STEP: f64 = 0.05;
 const STEPS: usize = 10;
 
 fn config() -> LboxConfig {
-    LboxConfig { dimension: 2, spacing: 0.0125, gate_lift_time: 0.1, ..Default::default() }
+    LboxConfig { dimension: scc::apparatus::Dimension::Two, spacing: 0.0125, gate_lift_time: 0.1, ..Default::default() }
 }
 
 fn direct() -> (f64, f64) {
@@ -48,9 +52,9 @@ fn through_fmi() -> (f64, f64) {
     assert!(!c.is_null());
     let c0 = config();
     unsafe {
-        fmi2SetInteger(c, [vr::DIMENSION].as_ptr(), 1, &2);
-        fmi2SetReal(c, [vr::PARTICLE_SPACING].as_ptr(), 1, &c0.spacing);
-        fmi2SetReal(c, [vr::GATE_LIFT_TIME].as_ptr(), 1, &c0.gate_lift_time);
+        fmi2SetInteger(c, [vr("dimension")].as_ptr(), 1, &2);
+        fmi2SetReal(c, [vr("particle_spacing")].as_ptr(), 1, &c0.spacing);
+        fmi2SetReal(c, [vr("gate_lift_time")].as_ptr(), 1, &c0.gate_lift_time);
     }
     fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
     fmi2EnterInitializationMode(c);
@@ -62,7 +66,7 @@ fn through_fmi() -> (f64, f64) {
     }
     let mut front = 0.0;
     unsafe {
-        fmi2GetReal(c, [vr::FLOW_FRONT].as_ptr(), 1, &mut front);
+        fmi2GetReal(c, [vr("flow_front")].as_ptr(), 1, &mut front);
         fmi2FreeInstance(c);
     }
     (start.elapsed().as_secs_f64(), front)

@@ -13,10 +13,14 @@ use scc::ffi::scc_last_error;
 use scc::fmi::fmi2::*;
 
 type Fmi2Component = *mut std::ffi::c_void;
-use scc::fmi::lbox_variables::vr;
 use scc::fmi::served::LBOX_TOKEN;
 use scc::lbox::config::LboxConfig;
 use scc::lbox::simulation::{Lbox, RunControl};
+
+/// The value reference of an L-box FMU variable, by name.
+fn vr(name: &str) -> u32 {
+    scc::fmi::served::value_reference("SccLBox", name).expect(name)
+}
 
 const FMI2_OK: i32 = 0;
 const FMI2_DISCARD: i32 = 2;
@@ -73,8 +77,8 @@ fn fmu() -> Fmi2Component {
     // SAFETY: valid strings; NULL callbacks are allowed (messages go to stderr).
     let c = unsafe { fmi2Instantiate(c"h".as_ptr(), 1, token.as_ptr(), null(), null(), 0, 0) };
     assert!(!c.is_null());
-    set_int(c, vr::DIMENSION, 2);
-    assert_eq!(set_real(c, &[vr::PARTICLE_SPACING, vr::GATE_LIFT_TIME], &[0.025, 0.0]), FMI2_OK);
+    set_int(c, vr("dimension"), 2);
+    assert_eq!(set_real(c, &[vr("particle_spacing"), vr("gate_lift_time")], &[0.025, 0.0]), FMI2_OK);
     c
 }
 
@@ -138,8 +142,8 @@ fn deserialize(c: Fmi2Component, bytes: &[u8]) -> i32 {
 #[test]
 fn a_fine_spacing_is_refused_with_its_estimate_before_anything_is_allocated() {
     let c = fmu();
-    assert_eq!(set_real(c, &[vr::PARTICLE_SPACING], &[1e-6]), FMI2_ERROR, "refused at once");
-    assert_eq!(real(c, vr::PARTICLE_SPACING), 0.025, "and not applied");
+    assert_eq!(set_real(c, &[vr("particle_spacing")], &[1e-6]), FMI2_ERROR, "refused at once");
+    assert_eq!(real(c, vr("particle_spacing")), 0.025, "and not applied");
     free(c);
 
     let mut config = quick_config();
@@ -164,6 +168,7 @@ fn a_fine_spacing_is_refused_with_its_estimate_before_anything_is_allocated() {
 #[test]
 fn the_size_estimate_is_within_a_factor_of_the_scenes_built() {
     for (dimension, spacing) in [(2, 0.025), (2, 0.0125), (3, 0.025), (3, 1.0 / 60.0)] {
+        let dimension = scc::apparatus::Dimension::from_count(dimension).unwrap();
         let config = LboxConfig { dimension, spacing, ..Default::default() };
         let estimate = config.size_estimate();
         let run = Lbox::with_domain(config, Some(false)).unwrap();
@@ -183,8 +188,8 @@ fn a_communication_step_below_the_solvers_minimum_is_carried_not_refused() {
         assert_eq!(fmi2DoStep(c, t, h, 1), FMI2_OK, "doStep({t}, {h})");
         t += h;
     }
-    assert!((real(c, vr::TIME) - t).abs() < 1e-15);
-    assert!(real(c, vr::FLOW_FRONT) > 0.0, "the concrete moved");
+    assert!((real(c, vr("time")) - t).abs() < 1e-15);
+    assert!(real(c, vr("flow_front")) > 0.0, "the concrete moved");
     free(c);
 }
 
@@ -193,13 +198,13 @@ fn a_communication_step_below_the_solvers_minimum_is_carried_not_refused() {
 fn a_gate_lift_faster_than_the_minimum_is_refused_and_every_accepted_one_runs() {
     let c = fmu();
     for lift in [1e-13, 1e-6, 1e-3, 0.049] {
-        assert_eq!(set_real(c, &[vr::GATE_LIFT_TIME], &[lift]), FMI2_ERROR, "{lift}");
+        assert_eq!(set_real(c, &[vr("gate_lift_time")], &[lift]), FMI2_ERROR, "{lift}");
     }
-    assert_eq!(set_real(c, &[vr::GATE_LIFT_TIME], &[0.05]), FMI2_OK);
+    assert_eq!(set_real(c, &[vr("gate_lift_time")], &[0.05]), FMI2_OK);
     initialise(c, None);
     assert_eq!(fmi2DoStep(c, 0.0, 0.2, 1), FMI2_OK, "the shortest lift accepted runs");
     // A new lift time that has already passed opens the gate no faster than that.
-    assert_eq!(set_real(c, &[vr::GATE_LIFT_TIME], &[0.06]), FMI2_OK);
+    assert_eq!(set_real(c, &[vr("gate_lift_time")], &[0.06]), FMI2_OK);
     assert_eq!(fmi2DoStep(c, 0.2, 0.1, 1), FMI2_OK);
     free(c);
 }
@@ -224,7 +229,7 @@ fn a_refused_advance_leaves_the_run_exactly_as_before_it() {
     }
     // The saved state, every byte of it, is unchanged by a refused call too.
     let mut run = Lbox::new(LboxConfig {
-        dimension: 2,
+        dimension: scc::apparatus::Dimension::Two,
         spacing: 0.025,
         gate_lift_time: 0.0,
         ..Default::default()
@@ -241,12 +246,12 @@ fn a_refused_advance_leaves_the_run_exactly_as_before_it() {
 #[test]
 fn a_refused_set_applies_none_of_its_values() {
     let c = fmu();
-    let before = real(c, vr::YIELD_STRESS);
-    assert_eq!(set_real(c, &[vr::YIELD_STRESS, vr::PLASTIC_VISCOSITY], &[77.0, -1.0]), FMI2_ERROR);
-    assert_eq!(real(c, vr::YIELD_STRESS), before, "yield_stress not half applied");
+    let before = real(c, vr("yield_stress"));
+    assert_eq!(set_real(c, &[vr("yield_stress"), vr("plastic_viscosity")], &[77.0, -1.0]), FMI2_ERROR);
+    assert_eq!(real(c, vr("yield_stress")), before, "yield_stress not half applied");
     initialise(c, None);
-    assert_eq!(set_real(c, &[vr::YIELD_STRESS, vr::GATE_LIFT_TIME], &[77.0, 1e-4]), FMI2_ERROR);
-    assert_eq!(real(c, vr::YIELD_STRESS), before, "in step mode too");
+    assert_eq!(set_real(c, &[vr("yield_stress"), vr("gate_lift_time")], &[77.0, 1e-4]), FMI2_ERROR);
+    assert_eq!(real(c, vr("yield_stress")), before, "in step mode too");
     free(c);
 }
 
@@ -382,7 +387,7 @@ fn fmi2_cancel_step_from_another_thread_discards_the_step_and_stepping_goes_on()
     });
     assert_eq!(fmi2DoStep(c, 0.0, 1e6, 1), FMI2_DISCARD, "a step of a million seconds");
     canceller.join().unwrap();
-    assert_eq!(real(c, vr::TIME), 0.0, "nothing of it was committed");
+    assert_eq!(real(c, vr("time")), 0.0, "nothing of it was committed");
     assert_eq!(fmi2DoStep(c, 0.0, 0.05, 1), FMI2_OK, "the master may step again");
     free(c);
 }
@@ -434,16 +439,30 @@ fn resealed(mut bytes: Vec<u8>) -> Vec<u8> {
     bytes
 }
 
-/// Offsets of the fields of a serialised FMU state: (identity, build, phase, start, stop,
-/// model) where each string offset points at its 2-byte length.
+/// A postcard varint at `at`: its value and its length in bytes.
+fn varint(bytes: &[u8], at: usize) -> (usize, usize) {
+    let (mut value, mut n) = (0usize, 0);
+    while bytes[at + n] & 0x80 != 0 {
+        value |= ((bytes[at + n] & 0x7f) as usize) << (7 * n);
+        n += 1;
+    }
+    value |= (bytes[at + n] as usize) << (7 * n);
+    (value, n + 1)
+}
+
+/// Offsets of the fields of a serialised FMU state (`scc::persist`: "SCCSTATE", the kind as a
+/// length-prefixed string, the version as a varint, then the envelope): (identity, build,
+/// phase, start, stop, model), where each string offset points at its one-byte length and
+/// `model` at the model's first byte.
 fn layout(bytes: &[u8]) -> (usize, usize, usize, usize, usize, usize) {
-    let len_at = |i: usize| u16::from_le_bytes([bytes[i], bytes[i + 1]]) as usize;
-    let identity = 12;
-    let build = identity + 2 + len_at(identity);
-    let phase = build + 2 + len_at(build);
+    let kind = 8;
+    let version = kind + 1 + bytes[kind] as usize;
+    let identity = version + varint(bytes, version).1;
+    let build = identity + 1 + bytes[identity] as usize;
+    let phase = build + 1 + bytes[build] as usize;
     let start = phase + 2;
     let stop = start + 8;
-    let model = stop + 16;
+    let model = stop + 8 + varint(bytes, stop + 8).1;
     (identity, build, phase, start, stop, model)
 }
 
@@ -461,8 +480,8 @@ fn patched_fields_with_a_valid_checksum_are_refused_by_their_validation() {
         bad[at..at + with.len()].copy_from_slice(with);
         resealed(bad)
     };
-    // The model's own time is the 8 bytes after its 4-byte version.
-    let model_time = model + 4;
+    // The model's own time is its first field.
+    let model_time = model;
     let cases: Vec<(&str, Vec<u8>)> = vec![
         ("model time NaN", patch(model_time, &f64::NAN.to_le_bytes())),
         ("model time -5", patch(model_time, &(-5.0f64).to_le_bytes())),
@@ -471,8 +490,8 @@ fn patched_fields_with_a_valid_checksum_are_refused_by_their_validation() {
         ("start time NaN", patch(start, &f64::NAN.to_le_bytes())),
         ("phase 9", patch(phase, &[9])),
         ("terminated 7", patch(phase + 1, &[7])),
-        ("another model", patch(identity + 2, b"X")),
-        ("another build", patch(build + 2 + 7, b"9")),
+        ("another model", patch(identity + 1, b"X")),
+        ("another build", patch(build + 1 + 7, b"9")),
     ];
     for (what, bytes) in cases {
         assert_eq!(deserialize(c, &bytes), FMI2_ERROR, "{what} accepted");
@@ -488,10 +507,11 @@ fn a_restored_run_with_a_stone_outside_the_box_is_refused() {
     run.advance(0.01, |_| {}).unwrap();
     let good = run.save();
     assert!(Lbox::load(&good).is_ok());
-    let n = good.len();
     for value in [f64::NAN, 5.0, -1e300] {
-        let mut bad = good.clone();
-        bad[n - 8..].copy_from_slice(&value.to_le_bytes());
+        // A forged state: well formed, checksum right, one stone's height impossible.
+        let mut state = run.state();
+        state.apparatus.aggregates.last_mut().expect("stones")[2] = value;
+        let bad = scc::persist::encode("lbox", scc::apparatus::run::RUN_STATE_VERSION, &state);
         let e = Lbox::load(&bad).err().expect("refused");
         assert!(e.message().contains("aggregate"), "{e}");
     }
@@ -543,8 +563,8 @@ fn fmi3_early_return_requested_by_the_importer_ends_a_long_step_with_nothing_com
     assert!(!c.is_null());
     // SAFETY: a live instance and matching lengths.
     unsafe {
-        assert_eq!(fmi3SetInt32(c, &vr::DIMENSION, 1, &2, 1), 0);
-        let (refs, values) = ([vr::PARTICLE_SPACING, vr::GATE_LIFT_TIME], [0.025, 0.0]);
+        assert_eq!(fmi3SetInt32(c, &vr("dimension"), 1, &2, 1), 0);
+        let (refs, values) = ([vr("particle_spacing"), vr("gate_lift_time")], [0.025, 0.0]);
         assert_eq!(fmi3SetFloat64(c, refs.as_ptr(), 2, values.as_ptr(), 2), 0);
         assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), 0);
         assert_eq!(fmi3ExitInitializationMode(c), 0);
@@ -572,10 +592,10 @@ fn aggregates_in_the_2d_slice_are_refused_when_set_not_at_initialisation() {
     let on = 1;
     // SAFETY: one value each.
     unsafe {
-        assert_eq!(fmi2SetBoolean(c, &vr::AGGREGATES, 1, &on), FMI2_OK, "3D by default");
-        assert_eq!(fmi2SetInteger(c, &vr::DIMENSION, 1, &2), FMI2_ERROR);
+        assert_eq!(fmi2SetBoolean(c, &vr("aggregates"), 1, &on), FMI2_OK, "3D by default");
+        assert_eq!(fmi2SetInteger(c, &vr("dimension"), 1, &2), FMI2_ERROR);
         let mut dimension = 0;
-        assert_eq!(fmi2GetInteger(c, &vr::DIMENSION, 1, &mut dimension), FMI2_OK);
+        assert_eq!(fmi2GetInteger(c, &vr("dimension"), 1, &mut dimension), FMI2_OK);
         assert_eq!(dimension, 3);
     }
     free(c);

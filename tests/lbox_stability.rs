@@ -11,7 +11,7 @@ use scc::lbox::simulation::Lbox;
 #[test]
 fn two_dimensional_lbox_settles_without_ejections_and_keeps_its_volume() {
     let config = LboxConfig {
-        dimension: 2,
+        dimension: scc::apparatus::Dimension::Two,
         spacing: 0.0125,
         yield_stress: 30.0,
         plastic_viscosity: 9.0,

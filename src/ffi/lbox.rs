@@ -21,7 +21,8 @@ use super::{SccStatus, guard, input, output, write};
 use crate::lbox::config::{DEFAULT_MAX_PARTICLES, LboxConfig, LboxObservation};
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::lbox::simulation::{Lbox, RunControl};
+use crate::apparatus::{Dimension, RunControl};
+use crate::lbox::Lbox;
 use crate::{Error, Result};
 
 /// Configuration of an L-box run. SI units. Fill with `scc_lbox_config_default`.
@@ -171,7 +172,7 @@ impl From<&LboxConfig> for SccLboxConfig {
             bar_diameter: g.bar_diameter,
             bar_x: g.bar_x,
             particle_spacing: c.spacing,
-            dimension: c.dimension as i32,
+            dimension: c.dimension.count() as i32,
             aggregates: c.aggregates as i32,
             seed: c.seed as u32,
             regularisation: c.regularisation,
@@ -231,15 +232,7 @@ impl TryFrom<&SccLboxConfig> for LboxConfig {
             // the mix's own yield stress.
             wall_slip_yield_stress: None,
             spacing: c.particle_spacing,
-            dimension: match c.dimension {
-                2 => 2,
-                3 => 3,
-                d => {
-                    return Err(Error::InvalidArgument(format!(
-                        "dimension must be 2 or 3, got {d}"
-                    )));
-                }
-            },
+            dimension: Dimension::from_count(c.dimension as i64)?,
             aggregates: flag("aggregates", c.aggregates)?,
             seed: c.seed as u64,
             end_time: c.end_time,

@@ -124,36 +124,27 @@ impl StateRegistry {
     }
 }
 
-/// Magic and version of the serialised state format.
-const STATE_MAGIC: &[u8; 8] = b"SCCFMUST";
-const STATE_FORMAT_VERSION: u32 = 2;
+/// Kind and version of the serialised state format ([`crate::persist`]). 3: the serde format
+/// (1 and 2 were hand-written byte layouts).
+const STATE_KIND: &str = "fmu-state";
+const STATE_FORMAT_VERSION: u32 = 3;
 
 /// The build a serialised state must come from: a state is refused by a library of another
 /// version, whose model layouts may differ even where the bytes happen to decode.
 const BUILD: &str = concat!("libscc ", env!("CARGO_PKG_VERSION"));
 
-/// The fields of a serialised state after its version: identity, build, phase, terminated,
-/// start and stop time, the model's bytes, and whether that was all.
-type Envelope<'a> = (String, String, u8, u8, f64, f64, &'a [u8], bool);
-
-fn parse_envelope<'a>(r: &mut crate::persist::Reader<'a>) -> crate::Result<Envelope<'a>> {
-    fn text(r: &mut crate::persist::Reader) -> crate::Result<String> {
-        let n = u16::from_le_bytes(r.take(2)?.try_into().expect("2 bytes")) as usize;
-        Ok(String::from_utf8_lossy(r.take(n)?).into_owned())
-    }
-    let identity = text(r)?;
-    let build = text(r)?;
-    let (phase, terminated) = (r.u8()?, r.u8()?);
-    let (start, stop) = (r.f64()?, r.f64()?);
-    let len = r.u64()? as usize;
-    let model = r.take(len)?;
-    Ok((identity, build, phase, terminated, start, stop, model, r.is_done()))
-}
-
-/// Appends a length-prefixed string.
-fn put_str(out: &mut Vec<u8>, s: &str) {
-    out.extend_from_slice(&(s.len() as u16).to_le_bytes());
-    out.extend_from_slice(s.as_bytes());
+/// A serialised FMU state: the model and build that wrote it, phase and flags, and the
+/// model's own bytes last.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Envelope {
+    identity: String,
+    build: String,
+    phase: u8,
+    terminated: bool,
+    start_time: f64,
+    /// NaN: none.
+    stop_time: f64,
+    model: Vec<u8>,
 }
 
 /// One instance of the FMU.
@@ -512,55 +503,36 @@ impl Instance {
         Status::Ok
     }
 
-    /// Self-contained bytes of a saved state: magic, format version, the model and build that
-    /// wrote it, phase and flags, the model's bytes, and a CRC-32 of everything before it.
+    /// Self-contained bytes of a saved state ([`crate::persist`]: kind, format version, the
+    /// model and build that wrote it, phase and flags, the model's bytes, and a CRC-32).
     pub fn serialize(&self, state: &SavedState) -> Vec<u8> {
-        let model = state.model.save();
-        let mut out = Vec::with_capacity(96 + model.len());
-        out.extend_from_slice(STATE_MAGIC);
-        out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-        put_str(&mut out, state.model.identity());
-        put_str(&mut out, BUILD);
-        out.push(state.phase as u8);
-        out.push(state.terminated as u8);
-        out.extend_from_slice(&state.start_time.to_le_bytes());
-        out.extend_from_slice(&state.stop_time.unwrap_or(f64::NAN).to_le_bytes());
-        out.extend_from_slice(&(model.len() as u64).to_le_bytes());
-        out.extend_from_slice(&model);
-        let crc = crc32fast::hash(&out);
-        out.extend_from_slice(&crc.to_le_bytes());
-        out
+        let envelope = Envelope {
+            identity: state.model.identity().to_string(),
+            build: BUILD.to_string(),
+            phase: state.phase as u8,
+            terminated: state.terminated,
+            start_time: state.start_time,
+            stop_time: state.stop_time.unwrap_or(f64::NAN),
+            model: state.model.save(),
+        };
+        crate::persist::encode(STATE_KIND, STATE_FORMAT_VERSION, &envelope)
     }
 
     /// A saved state from [`Instance::serialize`] bytes. The checksum comes first (a single
-    /// flipped bit anywhere is refused), then the model and build by name, then every field
-    /// (the model checks its own).
+    /// flipped bit anywhere is refused), then the format version, the model and build by
+    /// name, then every field (the model checks its own).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState, Status> {
         let fail = |why: &str| self.error(&format!("cannot deserialize FMU state: {why}"));
-        if bytes.len() < 8 + 4 + 4 || &bytes[..8] != STATE_MAGIC {
-            return Err(fail("not a libscc FMU state"));
-        }
-        let (body, crc) = bytes.split_at(bytes.len() - 4);
-        let mut r = crate::persist::Reader::new(&body[8..]);
-        let version = r.u32().map_err(|e| fail(&e.to_string()))?;
-        if version != STATE_FORMAT_VERSION {
-            return Err(fail(&format!(
-                "format version {version}, this library reads {STATE_FORMAT_VERSION}"
-            )));
-        }
-        if crc32fast::hash(body).to_le_bytes() != crc {
-            return Err(fail("checksum mismatch: the bytes are corrupted or truncated"));
-        }
-        let (identity, build, phase, terminated, start_time, stop, model, done) =
-            parse_envelope(&mut r).map_err(|e| fail(e.message()))?;
+        let envelope: Envelope =
+            crate::persist::decode(STATE_KIND, STATE_FORMAT_VERSION, bytes)
+                .map_err(|e| fail(e.message()))?;
+        let Envelope { identity, build, phase, terminated, start_time, stop_time: stop, model } =
+            envelope;
         let ours = self.model.identity();
         if identity != ours || build != BUILD {
             return Err(fail(&format!(
                 "it was saved by model '{identity}' of {build}; this is model '{ours}' of {BUILD}"
             )));
-        }
-        if !done {
-            return Err(fail("length does not match"));
         }
         let phase = match phase {
             0 => Phase::Instantiated,
@@ -569,18 +541,13 @@ impl Instance {
             3 => Phase::Terminated,
             _ => return Err(fail("invalid phase")),
         };
-        let terminated = match terminated {
-            0 => false,
-            1 => true,
-            _ => return Err(fail("invalid flag")),
-        };
         if !start_time.is_finite() {
             return Err(fail(&format!("start time {start_time} is not finite")));
         }
         if !(stop.is_nan() || (stop.is_finite() && stop >= start_time)) {
             return Err(fail(&format!("stop time {stop} is not a stop time after {start_time}")));
         }
-        let model = self.model.load(model).map_err(|e| fail(&e.to_string()))?;
+        let model = self.model.load(&model).map_err(|e| fail(&e.to_string()))?;
         let now = model.time();
         // Before initialisation the model's clock has not been set to the start time yet.
         let running = matches!(phase, Phase::StepMode | Phase::Terminated);
@@ -614,6 +581,7 @@ pub(crate) mod test_model {
             vr: 0,
             var_type: VarType::Real,
             causality: Causality::Independent,
+            variability: Variability::Continuous,
             unit: "s",
             description: "",
         },
@@ -622,6 +590,7 @@ pub(crate) mod test_model {
             vr: 1,
             var_type: VarType::Real,
             causality: Causality::Input,
+            variability: Variability::Continuous,
             unit: "1/s",
             description: "",
         },
@@ -630,6 +599,7 @@ pub(crate) mod test_model {
             vr: 2,
             var_type: VarType::Real,
             causality: Causality::Parameter,
+            variability: Variability::Continuous,
             unit: "",
             description: "",
         },
@@ -638,6 +608,7 @@ pub(crate) mod test_model {
             vr: 3,
             var_type: VarType::Real,
             causality: Causality::Output,
+            variability: Variability::Continuous,
             unit: "",
             description: "",
         },
@@ -646,6 +617,7 @@ pub(crate) mod test_model {
             vr: 4,
             var_type: VarType::Integer,
             causality: Causality::Output,
+            variability: Variability::Continuous,
             unit: "",
             description: "",
         },
@@ -654,6 +626,7 @@ pub(crate) mod test_model {
             vr: 5,
             var_type: VarType::Boolean,
             causality: Causality::Output,
+            variability: Variability::Continuous,
             unit: "",
             description: "",
         },

@@ -4,29 +4,7 @@
 
 use crate::Result;
 
-/// Type of an FMU variable (FMI 2 Real/Integer/Boolean = FMI 3 Float64/Int32/Boolean).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    /// 64-bit floating point.
-    Real,
-    /// 32-bit signed integer.
-    Integer,
-    /// Boolean.
-    Boolean,
-}
-
-/// Causality of a variable in the sense of the FMI standard.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// The simulation time (FMI "independent"); read-only.
-    Independent,
-    /// Fixed before initialisation.
-    Parameter,
-    /// Set by the master at communication points.
-    Input,
-    /// Computed by the model.
-    Output,
-}
+pub use crate::apparatus::table::{Causality, Value, VarType, Variability};
 
 /// One scalar variable of the FMU.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +17,8 @@ pub struct Variable {
     pub var_type: VarType,
     /// Causality.
     pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
     /// Unit name as declared in the XML's unit definitions ("" for none).
     pub unit: &'static str,
     /// Description.
@@ -56,28 +36,6 @@ pub struct ArrayVariable {
     pub elements: &'static [u32],
     /// Description.
     pub description: &'static str,
-}
-
-/// A value of one of the [`VarType`]s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
-    /// A Real / Float64.
-    Real(f64),
-    /// An Integer / Int32.
-    Integer(i32),
-    /// A Boolean.
-    Boolean(bool),
-}
-
-impl Value {
-    /// The type of this value.
-    pub fn var_type(&self) -> VarType {
-        match self {
-            Value::Real(_) => VarType::Real,
-            Value::Integer(_) => VarType::Integer,
-            Value::Boolean(_) => VarType::Boolean,
-        }
-    }
 }
 
 /// Why a step could not be completed.
@@ -127,5 +85,5 @@ pub trait CoSimModel {
     /// What the host may stop a running step with: the flag `fmi2CancelStep` raises and FMI 3's
     /// early-return request (its intermediate update callback). A model whose steps are short
     /// may ignore it.
-    fn attach_control(&mut self, _control: crate::lbox::simulation::RunControl) {}
+    fn attach_control(&mut self, _control: crate::apparatus::RunControl) {}
 }

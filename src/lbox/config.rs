@@ -1,6 +1,7 @@
 //! Configuration of an L-box simulation and what it reports (c-api.md "L-box simulation").
 
 use crate::Result;
+use crate::apparatus::Dimension;
 use crate::error::check;
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::LboxGeometry;
@@ -48,7 +49,7 @@ impl SizeEstimate {
 
 /// Everything that defines one L-box run. Defaults: the standard apparatus with two bars,
 /// filled to 12.0 litres, mix 60C of the thesis (eta 9.00 Pa s, Table 7.1; density 2310 kg/m^3 as fmu.md sets).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LboxConfig {
     /// Apparatus geometry, bar layout and fill height.
     pub geometry: LboxGeometry,
@@ -73,8 +74,8 @@ pub struct LboxConfig {
     pub wall_slip_yield_stress: Option<f64>,
     /// Initial particle spacing r0, m: the accuracy/speed knob.
     pub spacing: f64,
-    /// 3: full 3D; 2: the vertical mid-plane slice, without bars.
-    pub dimension: u32,
+    /// Full 3D, or the vertical mid-plane slice without bars.
+    pub dimension: Dimension,
     /// Track coarse aggregates >= 8 mm as discrete particles.
     pub aggregates: bool,
     /// Seed of the random placement.
@@ -101,7 +102,7 @@ impl Default for LboxConfig {
             wall_friction: 0.55,
             wall_slip_yield_stress: None,
             spacing: 0.010,
-            dimension: 3,
+            dimension: Dimension::Three,
             aggregates: false,
             seed: 1,
             end_time: 10.0,
@@ -139,12 +140,6 @@ impl LboxConfig {
         }
         check::positive("particle_spacing", self.spacing)?;
         check::positive("end_time", self.end_time)?;
-        if self.dimension != 2 && self.dimension != 3 {
-            return Err(crate::Error::InvalidArgument(format!(
-                "dimension must be 2 or 3, got {}",
-                self.dimension
-            )));
-        }
         let g = &self.geometry;
         let r0 = effective_spacing(self.spacing);
         for (name, length) in [
@@ -154,7 +149,7 @@ impl LboxConfig {
             ("channel_length", g.channel_length),
             ("fill_height", g.fill_height),
         ] {
-            if self.dimension == 2 && name == "width" {
+            if self.dimension == Dimension::Two && name == "width" {
                 continue;
             }
             if self.spacing > length / MIN_PARTICLES_ACROSS || r0 > length / MIN_PARTICLES_ACROSS {
@@ -195,7 +190,7 @@ impl LboxConfig {
     /// positive density, and a filled hopper at least two of the largest stones across in
     /// each direction (random placement jams in a narrower one).
     fn validate_aggregates(&self) -> Result<()> {
-        if self.dimension != 3 {
+        if self.dimension != Dimension::Three {
             return Err(crate::Error::InvalidArgument(
                 "aggregates need the 3D model (dimension 3): the sections cut the width".into(),
             ));
@@ -226,7 +221,7 @@ impl LboxConfig {
         let r0 = effective_spacing(self.spacing);
         let layers = WALL_LAYERS as f64;
         let length = g.hopper_length + g.channel_length;
-        let d3 = self.dimension == 3;
+        let d3 = self.dimension == Dimension::Three;
         let (fluid, walls) = if d3 {
             let area = length * g.width
                 + 2.0 * g.width * g.hopper_height
@@ -244,7 +239,7 @@ impl LboxConfig {
 }
 
 /// What a run reports at any moment (lbox.md "Outputs"; c-api.md `SccLboxObservation`).
-#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct LboxObservation {
     /// Simulated time since the gate started to rise, s.
     pub time: f64,
@@ -287,7 +282,6 @@ mod tests {
         bad(LboxConfig { plastic_viscosity: f64::NAN, ..Default::default() }, "plastic_viscosity");
         bad(LboxConfig { spacing: 0.0, ..Default::default() }, "particle_spacing");
         bad(LboxConfig { spacing: 0.05, ..Default::default() }, "particle_spacing");
-        bad(LboxConfig { dimension: 1, ..Default::default() }, "dimension");
         bad(LboxConfig { gate_lift_time: -0.1, ..Default::default() }, "gate_lift_time");
     }
 }

@@ -11,7 +11,7 @@ use crate::error::check;
 use crate::lbox::config::MIN_GATE_LIFT_TIME;
 
 /// Shape of the lift: how the lower edge height grows with time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum LiftProfile {
     /// Constant speed: z(t) = H t / T.
     Linear,

@@ -7,7 +7,7 @@ use crate::error::check;
 use crate::{Error, Result};
 
 /// The bar obstacle behind the gate: smooth vertical steel rods from floor to channel top.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BarLayout {
     /// No bars (filling ability only).
     None,
@@ -48,7 +48,7 @@ impl BarLayout {
 }
 
 /// Inner dimensions of the L-box (defaults of lbox.md), in metres.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LboxGeometry {
     /// Hopper length along x (it occupies x in [-hopper_length, 0]).
     pub hopper_length: f64,

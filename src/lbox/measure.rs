@@ -159,7 +159,7 @@ pub fn flow_front(
 
 /// Records the first times the front reaches given distances, interpolating linearly between
 /// observations (t200, t400 of lbox.md; -1 until reached).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ArrivalTimes {
     /// Distances from the gate, m.
     pub distances: Vec<f64>,
@@ -176,26 +176,6 @@ impl ArrivalTimes {
             times: vec![-1.0; distances.len()],
             last: None,
         }
-    }
-
-    /// Appends the state to `w`.
-    pub fn save(&self, w: &mut crate::persist::Writer) {
-        w.f64s(&self.distances);
-        w.f64s(&self.times);
-        let (t, x) = self.last.unwrap_or((f64::NAN, f64::NAN));
-        w.f64(t);
-        w.f64(x);
-    }
-
-    /// Reads a state written by [`ArrivalTimes::save`].
-    pub fn restore(r: &mut crate::persist::Reader) -> crate::Result<Self> {
-        let distances = r.f64s(64)?;
-        let times = r.f64s(64)?;
-        let (t, x) = (r.f64()?, r.f64()?);
-        if times.len() != distances.len() {
-            return Err(crate::Error::InvalidArgument("arrival state is inconsistent".into()));
-        }
-        Ok(ArrivalTimes { distances, times, last: (!t.is_nan()).then_some((t, x)) })
     }
 
     /// Feeds the front position `front` at time `t` (times must not decrease).

@@ -17,7 +17,7 @@ use crate::Result;
 use crate::error::check;
 
 /// Detects rest from the time series of the measured levels (front, H1, H2).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StopDetector {
     /// Largest change of front, H1 or H2 over the hold time that still counts as rest, m.
     pub level_tolerance: f64,
@@ -63,27 +63,15 @@ impl StopDetector {
         self.stopped_at = None;
     }
 
-    /// Appends the state to `w`.
-    pub fn save(&self, w: &mut crate::persist::Writer) {
-        w.f64(self.level_tolerance);
-        w.f64(self.hold_time);
-        let (t, levels) = self.calm_since.unwrap_or((f64::NAN, [f64::NAN; 3]));
-        w.f64(t);
-        for v in levels {
-            w.f64(v);
-        }
-        w.f64(self.stopped_at.unwrap_or(f64::NAN));
-    }
-
-    /// Reads a state written by [`StopDetector::save`].
-    pub fn restore(r: &mut crate::persist::Reader) -> Result<Self> {
-        let mut d = StopDetector::new(r.f64()?, r.f64()?)?;
-        let t = r.f64()?;
-        let levels = [r.f64()?, r.f64()?, r.f64()?];
-        d.calm_since = (!t.is_nan()).then_some((t, levels));
-        let stopped = r.f64()?;
-        d.stopped_at = (!stopped.is_nan()).then_some(stopped);
-        Ok(d)
+    /// Whether the fields are those of a detector (a restored one is checked).
+    pub fn is_valid(&self) -> bool {
+        let finite = |v: f64| v.is_finite();
+        finite(self.level_tolerance)
+            && self.level_tolerance > 0.0
+            && finite(self.hold_time)
+            && self.hold_time > 0.0
+            && self.calm_since.is_none_or(|(t, levels)| finite(t) && levels.iter().all(|v| finite(*v)))
+            && self.stopped_at.is_none_or(finite)
     }
 
     /// The time at which rest was declared, if it has been.

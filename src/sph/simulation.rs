@@ -38,6 +38,7 @@ pub enum ParticleKind {
 }
 
 mod state;
+pub use state::SphState;
 
 /// An incompressible SPH simulation in `D` = 2 or 3 dimensions.
 #[derive(Clone)]

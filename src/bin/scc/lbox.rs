@@ -13,7 +13,9 @@ use scc::lbox::gate::LiftProfile;
 use scc::lbox::geometry::{BarLayout, LboxGeometry};
 use scc::lbox::mixes::{CMix, YieldSource, c_mix, c_mixes};
 use scc::lbox::plots::{ProfileMarks, profile_svg, validation_svg};
-use scc::lbox::simulation::Lbox;
+use scc::apparatus::table::{self, CsvNames};
+use scc::apparatus::{Apparatus, Dimension};
+use scc::lbox::{Lbox, LboxApparatus};
 use scc::lbox::validation::{self, AggregateClassReport, MixRun};
 use scc::lbox::vtk;
 
@@ -64,12 +66,9 @@ fn bars(s: &str) -> Result<BarLayout, String> {
     let n: i64 = s.trim().parse().map_err(|_| format!("'{s}' is not 0, 2 or 3"))?;
     BarLayout::from_count(n).map_err(|e| e.message().to_string())
 }
-fn dimension(s: &str) -> Result<u32, String> {
-    match s.trim() {
-        "2" => Ok(2),
-        "3" => Ok(3),
-        _ => Err(format!("must be 2 or 3, got {s}")),
-    }
+fn dimension(s: &str) -> Result<Dimension, String> {
+    let n: i64 = s.trim().parse().map_err(|_| format!("must be 2 or 3, got {s}"))?;
+    Dimension::from_count(n).map_err(|e| e.message().to_string())
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -97,6 +96,14 @@ pub enum Sources {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+pub enum CsvNamesArg {
+    /// The FMU's names (time, flow_front, H1, ...).
+    Current,
+    /// The names before the output table (time_s, flow_front_m, h1_m, ...).
+    Legacy,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 pub enum Profile {
     /// Constant lift speed.
     Linear,
@@ -115,7 +122,7 @@ pub struct SceneArgs {
     gate_profile: Profile,
     /// 2 (vertical mid-plane slice, no bars) or 3.
     #[arg(long = "dim", value_parser = dimension, default_value = "3")]
-    dimension: u32,
+    dimension: Dimension,
     /// Simulated time after which the run ends even if the flow has not stopped.
     #[arg(long, value_parser = time_positive)]
     end_time: Option<f64>,
@@ -149,10 +156,10 @@ impl SceneArgs {
     fn config(&self, spacing: Option<f64>, bars: Option<BarLayout>) -> Result<LboxConfig, String> {
         let d = LboxConfig::default();
         let geometry = match (self.dimension, bars) {
-            (2, Some(b)) if b != BarLayout::None => {
+            (Dimension::Two, Some(b)) if b != BarLayout::None => {
                 return Err("--bars: the 2D slice (--dim 2) has no bars; use --bars 0".into());
             }
-            (2, _) => LboxGeometry::with_bars(BarLayout::None),
+            (Dimension::Two, _) => LboxGeometry::with_bars(BarLayout::None),
             (_, Some(b)) => LboxGeometry::with_bars(b),
             (_, None) => d.geometry.clone(),
         };
@@ -225,9 +232,14 @@ pub struct RunArgs {
     full_width: bool,
     #[command(flatten)]
     scene: SceneArgs,
-    /// Write the time series of every measurement (one row per 5 ms sample) as CSV.
+    /// Write the time series of every measurement (one row per 5 ms sample) as CSV, one
+    /// column per output, named as the FMU names it.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Column names of --csv: the FMU's (current) or those before 0.2 (legacy: time_s,
+    /// flow_front_m, ...; deprecated, removed in the next release).
+    #[arg(long, value_enum, default_value = "current")]
+    csv_names: CsvNamesArg,
     /// Write the final free-surface profile as SVG.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -359,35 +371,25 @@ fn write_file(path: &Path, text: &str, flag: &str) -> CliResult {
     Ok(())
 }
 
-/// The CSV header and row of one observation (every field of `LboxObservation`, SI units).
-fn observation_csv_header() -> &'static str {
-    "time_s,flow_front_m,h1_m,h2_m,h2_h1,t200_s,t400_s,stopped,agg_passed_ge_20,\
-     agg_passed_16_20,agg_passed_12_16,agg_passed_8_12,agg_section_ge_20,agg_section_16_20,\
-     agg_section_12_16,agg_section_8_12,kinetic_energy_j,volume_error\n"
+/// The time series as CSV: the columns of the L-box's output table, in its order.
+fn observations_csv(series: &[LboxObservation], names: CsvNamesArg) -> String {
+    let outputs = LboxApparatus::outputs();
+    let names = match names {
+        CsvNamesArg::Current => CsvNames::Current,
+        CsvNamesArg::Legacy => CsvNames::Legacy,
+    };
+    let mut text = table::csv_header(outputs, names) + "\n";
+    for o in series {
+        text.push_str(&table::csv_row(outputs, o));
+        text.push('\n');
+    }
+    text
 }
 
-fn observation_csv_row(o: &LboxObservation) -> String {
-    format!(
-        "{:.4},{:.6},{:.6},{:.6},{:.5},{:.5},{:.5},{},{},{},{},{},{},{},{},{},{:.6e},{:.6e}\n",
-        o.time,
-        o.flow_front,
-        o.h1,
-        o.h2,
-        o.h2_h1,
-        o.t200,
-        o.t400,
-        o.stopped as u8,
-        o.agg_passed[0],
-        o.agg_passed[1],
-        o.agg_passed[2],
-        o.agg_passed[3],
-        o.agg_section[0],
-        o.agg_section[1],
-        o.agg_section[2],
-        o.agg_section[3],
-        o.kinetic_energy,
-        o.volume_error
-    )
+/// The observation as JSON, keyed by the output table's names (and the names before it, for
+/// one release).
+fn observation_json(o: &LboxObservation) -> serde_json::Value {
+    table::json_object(LboxApparatus::outputs(), o)
 }
 
 #[derive(Serialize)]
@@ -409,7 +411,9 @@ struct RunReport {
     /// Particles that splashed out over the walls, and their fraction of the concrete.
     spilled_particles: usize,
     spilled_fraction: f64,
-    result: LboxObservation,
+    #[serde(skip)]
+    observation: LboxObservation,
+    result: serde_json::Value,
     measured: Option<Measured>,
     thesis_sph: Option<ThesisSph>,
     aggregates: Option<Vec<AggregateClassReport>>,
@@ -497,15 +501,11 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         write_file(&dir.join("lbox.pvd"), &vtk::collection(&snapshots), "--vtk")?;
     }
     if let Some(path) = &args.csv {
-        let mut text = String::from(observation_csv_header());
-        for o in &series {
-            text.push_str(&observation_csv_row(o));
-        }
-        write_file(path, &text, "--csv")?;
+        write_file(path, &observations_csv(&series, args.csv_names), "--csv")?;
     }
     let o = lbox.observe().clone();
     if let Some(path) = &args.svg {
-        let settings_window = 0.03_f64.max(2.0 * lbox.spacing());
+        let settings_window = lbox.h2_window();
         let g = &lbox.config().geometry;
         let marks = ProfileMarks {
             h1: o.h1,
@@ -540,7 +540,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         density: c.density,
         gate_lift_time: c.gate_lift_time,
         bars: c.geometry.bars.count(),
-        dimension: c.dimension,
+        dimension: c.dimension.count(),
         spacing: lbox.spacing(),
         particles: lbox.fluid_count(),
         half_width: lbox.is_half_width(),
@@ -558,7 +558,8 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
             .map(|m| ThesisSph { t200: m.t200_thesis_sph, t400: m.t400_thesis_sph }),
         settlement: lbox.aggregate_settlement(),
         aggregates,
-        result: o,
+        result: observation_json(&o),
+        observation: o,
     };
     if json {
         return print_json(&report);
@@ -568,7 +569,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
 }
 
 fn print_run(r: &RunReport) {
-    let o = &r.result;
+    let o = &r.observation;
     println!(
         "L-box {}: tau_y {:.1} Pa{}, eta {:.2} Pa s, rho {:.0} kg/m^3, gate {:.2} s, {} bars, {}D",
         r.mix.as_deref().unwrap_or("(explicit rheology)"),
@@ -772,7 +773,7 @@ struct AggregateReport {
     particles: usize,
     spacing: f64,
     wall_time: f64,
-    result: LboxObservation,
+    result: serde_json::Value,
     classes: Vec<AggregateClassReport>,
 }
 
@@ -781,7 +782,7 @@ fn aggregates(args: AggregateArgs, json: bool) -> CliResult {
     validation::table_section_counts(&mix.name)
         .map_err(|e| format!("--mix {}: {}", mix.name, e.message()))?;
     let mut config = args.scene.config(Some(args.spacing), Some(args.bars))?;
-    if config.dimension != 3 {
+    if config.dimension != Dimension::Three {
         return Err("--dim: the aggregate sections need the 3D model (--dim 3)".into());
     }
     config.aggregates = true;
@@ -799,13 +800,13 @@ fn aggregates(args: AggregateArgs, json: bool) -> CliResult {
         particles: lbox.fluid_count(),
         spacing: lbox.spacing(),
         wall_time,
-        result: lbox.observe().clone(),
+        result: observation_json(lbox.observe()),
         classes: validation::aggregate_report(&lbox, &mix.name)?,
     };
     if json {
         return print_json(&report);
     }
-    let o = &report.result;
+    let o = lbox.observe();
     println!(
         "L-box {} with aggregates: tau_y {:.1} Pa, {} particles at {:.2} mm (full width), {} \
          stones, wall time {:.1} s",

@@ -177,3 +177,27 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 }
+
+/// Transitional: the dynamic state as the bytes of [`Simulation::save_state`], until the
+/// particle arrays serialise themselves.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SphState<const D: usize>(Vec<u8>);
+
+impl<const D: usize> Simulation<D> {
+    /// The dynamic state.
+    pub fn state(&self) -> SphState<D> {
+        let mut w = Writer::default();
+        self.save_state(&mut w);
+        SphState(w.0)
+    }
+
+    /// Restores [`Simulation::state`].
+    pub fn restore(&mut self, state: SphState<D>) -> Result<()> {
+        let mut r = Reader::new(&state.0);
+        self.restore_state(&mut r)?;
+        if !r.is_done() {
+            return Err(Error::InvalidArgument("SPH state has trailing bytes".into()));
+        }
+        Ok(())
+    }
+}
