@@ -52,7 +52,13 @@ pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;
 pub type Matrix<const D: usize> = nalgebra::SMatrix<f64, D, D>;
 
 /// Numerical parameters, with the defaults of [`Params::default`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Deserialising fills the fields a source leaves out from the defaults, so a partial object
+/// (`{"cfl": 0.4}`) is an override; a field it does not know is an error, so that a misspelt
+/// name is not silently ignored. (`default = "..."`, not the bare `default`: serde's derive
+/// cannot bound `Self: Default` on a const-generic type.)
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default = "Params::default", deny_unknown_fields)]
 pub struct Params<const D: usize> {
     /// Body force per unit mass (m/s^2). Default: 9.81 down the last axis.
     pub gravity: Vector<D>,
@@ -223,7 +229,7 @@ impl<const D: usize> Params<D> {
 
 /// How the density-invariance term (the feedback of accumulated compression, `pressure`)
 /// acts on the particles.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum DensityCorrection {
     /// In the pressure source of the projection (Asai et al. 2012): its correction becomes
     /// part of the velocity. The viscous solve never sees it, so in a Bingham plug, where
@@ -239,7 +245,8 @@ pub enum DensityCorrection {
 }
 
 /// The open container of [`Params::escape`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Escape<const D: usize> {
     /// Lower corner of the container's outer faces (the last coordinate is ignored).
     pub footprint_min: Vector<D>,
