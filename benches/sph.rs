@@ -1,28 +1,283 @@
 //! SPH engine benchmark: throughput, time shares, memory, thread scaling, and the DFSPH
 //! reference scene (a 1 m water cube released in a 4 x 1.5 x 3 m box at 25 mm spacing).
 //!
-//! `cargo bench --bench sph` runs the scaling table; `cargo bench --bench sph -- reference`
-//! adds the reference scene (1 s simulated, see docs/BENCHMARKS.md), `-- reference-sweep`
-//! its time step and pressure tolerance against the front error, `-- huppert` the viscous
-//! current at four spacings, `-- bingham` the Bingham slumps over the plastic viscosity
-//! (`SCC_BINGHAM_SPACINGS`, `SCC_BINGHAM_ETAS`, `SCC_BINGHAM_PROFILE` for the surface that
-//! `tools/lubrication.py --profile` compares with the 1D equation);
-//! `-- free-flight` runs the reference scene with and without the free-flight step limit,
-//! `-- dfsph-rule` at DFSPH's support with our CFL number and with its (0.4).
-//! `-- dfsph-tolerance` DFSPH's rule at pressure tolerances 1e-6 and 1e-4; `-- jet` the corner
-//! jet against the free-surface and gradient settings (`SCC_JET_VARIANTS`).
-//! `-- dfsph-fluid` DFSPH's rule with water and with the fluid and walls of its scene file
-//! (nu = 0.01 m^2/s, free slip); `SCC_REFERENCE_CENTRED=1` puts the reference cube where that
-//! file does (centred across the width, 5 cm above the floor).
-//! `-- rule-variants` DFSPH's rule once per variant of `SCC_RULE_VARIANTS` (same format as
-//! `SCC_JET_VARIANTS`), each timed against the first.
-//! `-- front` adds the dam-break front at three spacings (`SCC_FRONT_LAYERS=10,20,40,80` to
-//! choose them); `-- no-table` skips the table.
+//! `cargo bench --bench sph -- [no-table] [MODE ...]`: the throughput table unless
+//! `no-table`, then each mode named, in the order of `MODES`; `-- --help` lists them and
+//! checks the file. Every scene, spacing, variant and `Params` override the modes run comes
+//! from `benches/sph.json`, so that a documented table is reproduced by a file, not by a
+//! command line of environment variables. `SCC_BENCH_SPH=path/to/other.json` reads another
+//! file as well: each top-level section it has replaces that section of `benches/sph.json`
+//! whole, the sections it leaves out stay (a relative path is from the repository root,
+//! where cargo runs benches).
+//!
+//! The file: one object, one section per mode, named as the mode, and `reference_scene`:
+//! - `table`: `cases`, each `{dim, particles, steps}` (a water column of about that many
+//!   particles, timed over `steps` on 1 and 2 threads).
+//! - `reference_scene`: `{time, spacing, layers, centred, threads}`: simulated seconds of the
+//!   modes that run the reference scene to its end (all but `reference-sweep` and `jet`), its
+//!   spacing (m), the cube's edge in particles, whether the cube stands where DFSPH's scene
+//!   file puts it (centred across the width, 5 cm up) instead of on the floor against the
+//!   side wall y = 0, and the threads.
+//! - `reference`: `runs` (`{label, params}`, each run in turn) and `baseline`, the label the
+//!   others are compared with (`null`: none).
+//! - `reference-sweep`: `time`, `fine` (the refined run the fronts are measured against) and
+//!   `runs`, all three as `params`.
+//! - `free-flight`, `dfsph-rule`, `dfsph-tolerance`, `dfsph-fluid`: a pair run side by side,
+//!   `{what, params, base, run, run_first}`; `base` and `run` are `{label, params,
+//!   viscosity, free_slip}` (`params` over the pair's, `viscosity` a Newtonian fluid of that
+//!   viscosity in Pa s at 1000 kg/m^3 instead of water, `free_slip` the box's walls), the
+//!   latter three optional; `run_first` runs `run` before `base` (the second run of a pair
+//!   tends to be slower on these machines, so a comparison is run in both orders).
+//! - `rule-variants`, `jet`: `params` and `variants` (`{name, params}`, `params` optional,
+//!   over the mode's); `jet` also the `times` it reports at. `rule-variants` compares each
+//!   variant with the first.
+//! - `front`: `layers` (a / r0 of each run) and `params`; `huppert`: `spacings_mm`, `params`;
+//!   `bingham`: `spacings_mm`, `runs` (`{eta, times}`: one run per eta, reported at each
+//!   time), `band_r0`, `params` and `profile` (`null`, or a prefix: the surface is written to
+//!   `PREFIX-<r0>mm-eta<eta>-t<t>.csv` for `tools/lubrication.py --profile`).
+//!
+//! A `params` is a partial `scc::sph::Params` in its serde form (`{"cfl": 0.4}`; the fields
+//! left out are `Params::default()`'s, dimension by dimension), layered over the enclosing
+//! one's. Every key of the file must be known, every override must deserialise: the whole
+//! file is checked before anything runs, so that a misspelt key fails at once instead of
+//! after an hour of the modes before it.
 
 use scc::sph::analytic;
 use scc::sph::scene::{Fluid, Scene, cases};
 use scc::sph::{Params, Simulation, StepInfo, Timings};
+use serde::Deserialize;
+use serde_json::{Map, Value};
 use std::time::Instant;
+
+/// The modes, in the order they run.
+const MODES: [&str; 11] = [
+    "front",
+    "reference",
+    "free-flight",
+    "dfsph-rule",
+    "rule-variants",
+    "jet",
+    "dfsph-tolerance",
+    "dfsph-fluid",
+    "bingham",
+    "huppert",
+    "reference-sweep",
+];
+
+/// A partial `Params` object.
+type Overrides = Map<String, Value>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+struct Config {
+    table: Table,
+    #[serde(rename = "reference_scene")]
+    reference_scene: ReferenceScene,
+    reference: Reference,
+    reference_sweep: Sweep,
+    free_flight: Pair,
+    dfsph_rule: Pair,
+    dfsph_tolerance: Pair,
+    dfsph_fluid: Pair,
+    rule_variants: Variants,
+    jet: Jet,
+    front: Front,
+    huppert: Huppert,
+    bingham: Bingham,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    cases: Vec<Case>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Case {
+    dim: usize,
+    particles: usize,
+    steps: u64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ReferenceScene {
+    time: f64,
+    spacing: f64,
+    layers: usize,
+    centred: bool,
+    threads: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Reference {
+    runs: Vec<Labelled>,
+    baseline: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Labelled {
+    label: String,
+    params: Overrides,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Sweep {
+    time: f64,
+    fine: Overrides,
+    runs: Vec<Overrides>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Pair {
+    what: String,
+    params: Overrides,
+    base: PairRun,
+    run: PairRun,
+    run_first: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PairRun {
+    label: String,
+    #[serde(default)]
+    params: Overrides,
+    /// A Newtonian fluid of this viscosity (Pa s) at 1000 kg/m^3 instead of water.
+    viscosity: Option<f64>,
+    #[serde(default)]
+    free_slip: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Variants {
+    params: Overrides,
+    variants: Vec<Variant>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Variant {
+    name: String,
+    #[serde(default)]
+    params: Overrides,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Jet {
+    params: Overrides,
+    times: Vec<f64>,
+    variants: Vec<Variant>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Front {
+    layers: Vec<usize>,
+    params: Overrides,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Huppert {
+    spacings_mm: Vec<f64>,
+    params: Overrides,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Bingham {
+    spacings_mm: Vec<f64>,
+    runs: Vec<BinghamRun>,
+    band_r0: f64,
+    params: Overrides,
+    profile: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BinghamRun {
+    eta: f64,
+    times: Vec<f64>,
+}
+
+/// `Params::default()` under `layers`, the later over the earlier; `what` names them in the
+/// message of a key `Params` does not have.
+fn params<const D: usize>(what: &str, layers: &[&Overrides]) -> Params<D> {
+    let mut merged = Map::new();
+    for layer in layers {
+        merged.extend(layer.iter().map(|(k, v)| (k.clone(), v.clone())));
+    }
+    serde_json::from_value(Value::Object(merged))
+        .unwrap_or_else(|e| panic!("benches/sph.json, {what}: params: {e}"))
+}
+
+/// An override as the bench prints it beside a variant's name.
+fn shown(overrides: &Overrides) -> String {
+    if overrides.is_empty() { String::new() } else { Value::Object(overrides.clone()).to_string() }
+}
+
+/// `benches/sph.json`, with the sections of `SCC_BENCH_SPH`'s file over it.
+fn load() -> Config {
+    let read = |path: &str| -> Map<String, Value> {
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+    };
+    let mut sections = read(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/sph.json"));
+    if let Ok(path) = std::env::var("SCC_BENCH_SPH") {
+        sections.extend(read(&path));
+    }
+    let config: Config = serde_json::from_value(Value::Object(sections))
+        .unwrap_or_else(|e| panic!("benches/sph.json (SCC_BENCH_SPH over it): {e}"));
+    config.check();
+    config
+}
+
+impl Config {
+    /// Builds every `Params` the modes would, so that a bad override fails before any run.
+    fn check(&self) {
+        let _: Params<3> = params("reference-sweep fine", &[&self.reference_sweep.fine]);
+        for run in &self.reference_sweep.runs {
+            let _: Params<3> = params("reference-sweep", &[run]);
+        }
+        for run in &self.reference.runs {
+            let _: Params<3> = params(&run.label, &[&run.params]);
+        }
+        if let Some(baseline) = &self.reference.baseline {
+            assert!(
+                self.reference.runs.iter().any(|r| &r.label == baseline),
+                "benches/sph.json, reference: baseline {baseline:?} is not the label of a run"
+            );
+        }
+        for pair in [&self.free_flight, &self.dfsph_rule, &self.dfsph_tolerance, &self.dfsph_fluid]
+        {
+            for side in [&pair.base, &pair.run] {
+                let _: Params<3> = params(&side.label, &[&pair.params, &side.params]);
+            }
+        }
+        for (mode, variants) in [
+            (&self.rule_variants.params, &self.rule_variants.variants),
+            (&self.jet.params, &self.jet.variants),
+        ] {
+            for v in variants {
+                let _: Params<3> = params(&v.name, &[mode, &v.params]);
+            }
+        }
+        let _: Params<2> = params("front", &[&self.front.params]);
+        let _: Params<2> = params("huppert", &[&self.huppert.params]);
+        let _: Params<2> = params("bingham", &[&self.bingham.params]);
+        for case in &self.table.cases {
+            assert!(case.dim == 2 || case.dim == 3, "benches/sph.json, table: dim 2 or 3");
+        }
+    }
+}
 
 fn column_2d(particles: usize) -> Scene<2> {
     // A column a x 2a: 2 (a / r0)^2 particles.
@@ -43,7 +298,6 @@ struct Measured {
     particles: usize,
     steps: u64,
     wall: f64,
-    simulated: f64,
     shares: Timings,
     memory: usize,
 }
@@ -56,7 +310,6 @@ fn measure<const D: usize>(scene: Scene<D>, steps: u64, threads: usize) -> Measu
         for _ in 0..3 {
             simulation.step().unwrap();
         }
-        let start_time = simulation.time();
         let mut shares = Timings::default();
         let clock = Instant::now();
         for _ in 0..steps {
@@ -72,7 +325,6 @@ fn measure<const D: usize>(scene: Scene<D>, steps: u64, threads: usize) -> Measu
             particles: simulation.fluid_count(),
             steps,
             wall,
-            simulated: simulation.time() - start_time,
             shares,
             memory: simulation.memory_bytes().unwrap(),
         }
@@ -96,6 +348,22 @@ fn row(label: &str, one: &Measured, two: &Measured) {
     );
 }
 
+fn throughput_table(table: &Table) {
+    println!(
+        "| case | fluid particles | particle-steps/s, 1 thread | 2 threads | speed-up | time % neighbours / pressure / viscosity / other (2 threads) | bytes per particle |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for case in &table.cases {
+        let (n, steps) = (case.particles, case.steps);
+        let (one, two) = if case.dim == 2 {
+            (measure(column_2d(n), steps, 1), measure(column_2d(n), steps, 2))
+        } else {
+            (measure(column_3d(n), steps, 1), measure(column_3d(n), steps, 2))
+        };
+        row(&format!("{}D", case.dim), &one, &two);
+    }
+}
+
 /// What one run of the reference scene gave.
 struct ReferenceRun {
     wall: f64,
@@ -105,20 +373,18 @@ struct ReferenceRun {
 }
 
 /// The reference scene's particles: the cube, 5 cm from the end wall, in the closed box.
-fn reference_scene_build(fluid: Fluid, walls: scc::sph::Body<3>) -> Scene<3> {
-    let spacing = 0.025;
+fn reference_scene_build(
+    spec: &ReferenceScene,
+    fluid: Fluid,
+    walls: scc::sph::Body<3>,
+) -> Scene<3> {
+    let spacing = spec.spacing;
     let mut scene = Scene::<3>::new(spacing, fluid).unwrap();
     let walls = scene.add_body(walls).unwrap();
     let v = |x: f64, y: f64, z: f64| scc::sph::Vector::<3>::new(x, y, z);
-    // 39 layers per side: a cube of 39 r0 = 0.975 m edge, 5 cm from the end wall x = 0.
-    let edge = 39.0 * spacing;
-    // SCC_REFERENCE_CENTRED=1: where the scene file puts it, centred across the width
-    // and 5 cm above the floor.
-    let (y0, z0) = if std::env::var("SCC_REFERENCE_CENTRED").is_ok() {
-        (0.5 * (1.5 - edge), 0.05)
-    } else {
-        (0.0, 0.0)
-    };
+    // 39 layers per side at 25 mm: a cube of 0.975 m edge, 5 cm from the end wall x = 0.
+    let edge = spec.layers as f64 * spacing;
+    let (y0, z0) = if spec.centred { (0.5 * (1.5 - edge), 0.05) } else { (0.0, 0.0) };
     scene.fluid_box(v(0.05, y0, z0), v(0.05 + edge, y0 + edge, z0 + edge)).unwrap();
     // Closed, like SPlisHSPlasH's DamBreakModel box: a corner jet at the back and side walls
     // throws spray at 11 m/s from t = 0.28 s, which would leave an open box's domain.
@@ -126,13 +392,20 @@ fn reference_scene_build(fluid: Fluid, walls: scc::sph::Body<3>) -> Scene<3> {
     scene
 }
 
-fn reference_scene(simulated: f64, label: &str, params: Params<3>, verbose: bool) -> ReferenceRun {
+fn reference_scene(
+    spec: &ReferenceScene,
+    simulated: f64,
+    label: &str,
+    params: Params<3>,
+    verbose: bool,
+) -> ReferenceRun {
     let walls = scc::sph::Body::fixed("box");
-    reference_scene_of(simulated, label, params, Fluid::water(), walls, verbose)
+    reference_scene_of(spec, simulated, label, params, Fluid::water(), walls, verbose)
 }
 
 /// [`reference_scene`] with another fluid and wall.
 fn reference_scene_of(
+    spec: &ReferenceScene,
     simulated: f64,
     label: &str,
     params: Params<3>,
@@ -142,8 +415,8 @@ fn reference_scene_of(
 ) -> ReferenceRun {
     // DFSPH reference (SPlisHSPlasH, float, AVX2, 2 threads): 87.5 wall s per simulated s,
     // 3.2e5 fluid particle-steps/s, neighbour search 40 %.
-    let scene = reference_scene_build(fluid, walls);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let scene = reference_scene_build(spec, fluid, walls);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(spec.threads).build().unwrap();
     pool.install(|| {
         let setup = Instant::now();
         let mut simulation = Simulation::new(scene, params).unwrap();
@@ -201,30 +474,31 @@ fn reference_scene_of(
 }
 
 /// Time step (CFL number) and pressure tolerance against the front they give, measured from
-/// a run with both refined (CFL 0.1, tolerance 1e-8), over the first `simulated` seconds.
-fn reference_sweep(simulated: f64) {
-    let run = |cfl: f64, tolerance: f64| {
-        let params = Params { cfl, pressure_tolerance: tolerance, ..Params::default() };
-        reference_scene(simulated, "sweep", params, false)
-    };
-    let fine = run(0.1, 1e-8);
+/// a run with both refined, over the first `sweep.time` seconds.
+fn reference_sweep(spec: &ReferenceScene, sweep: &Sweep) {
+    let simulated = sweep.time;
+    let run = |params: Params<3>| reference_scene(spec, simulated, "sweep", params, false);
+    let fine_params: Params<3> = params("reference-sweep fine", &[&sweep.fine]);
+    let fine = run(fine_params);
     // The front's travel, the scale of its error (the cube face started at x = 1.025 m).
-    let travel = fine.front - 1.025;
+    let travel = fine.front - (0.05 + spec.layers as f64 * spec.spacing);
     println!(
-        "reference scene to {simulated} s; fine run (CFL 0.1, tolerance 1e-8): front {:.4} m, {} steps, wall {:.1} s",
-        fine.front, fine.steps, fine.wall
+        "reference scene to {simulated} s; fine run (CFL {}, tolerance {:.0e}): front {:.4} m, {} steps, wall {:.1} s",
+        fine_params.cfl, fine_params.pressure_tolerance, fine.front, fine.steps, fine.wall
     );
     println!(
-        "| CFL | pressure tolerance | steps | wall s | ratio to default | front m | front error / travel | volume error |"
+        "| CFL | pressure tolerance | steps | wall s | ratio to the first | front m | front error / travel | volume error |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    let configurations = [(0.25, 1e-6), (0.25, 1e-4), (0.4, 1e-6), (0.4, 1e-4), (0.4, 1e-3)];
-    let mut default_wall = None;
-    for (cfl, tolerance) in configurations {
-        let r = run(cfl, tolerance);
-        let base = *default_wall.get_or_insert(r.wall);
+    let mut first_wall = None;
+    for overrides in &sweep.runs {
+        let p: Params<3> = params("reference-sweep", &[overrides]);
+        let r = run(p);
+        let base = *first_wall.get_or_insert(r.wall);
         println!(
-            "| {cfl} | {tolerance:.0e} | {} | {:.1} | {:.2} | {:.4} | {:+.2} % | {:.1e} |",
+            "| {} | {:.0e} | {} | {:.1} | {:.2} | {:.4} | {:+.2} % | {:.1e} |",
+            p.cfl,
+            p.pressure_tolerance,
             r.steps,
             r.wall,
             r.wall / base,
@@ -235,25 +509,21 @@ fn reference_sweep(simulated: f64) {
     }
 }
 
-fn front_convergence() {
+fn front_convergence(front: &Front) {
     let a: f64 = 0.1;
     let scale = analytic::surge_time_scale(9.81, a);
+    let p: Params<2> = params("front", &[&front.params]);
     println!(
         "| a / r0 | particles | Z(T=2) | Z(T=3) | mean Z over T = 1-5 | increment | observed order | wall s |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    // SCC_FRONT_LAYERS=10,20,40,80 adds finer columns (a/80 takes ~1 min on 2 cores).
-    let layers: Vec<usize> = std::env::var("SCC_FRONT_LAYERS")
-        .ok()
-        .map(|v| v.split(',').filter_map(|l| l.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![10, 20, 40]);
     // The front averaged over T = 1-5, sampled every 0.25 as the convergence test does: a
     // single sample jumps by a particle between resolutions.
     let mut means: Vec<f64> = Vec::new();
-    for layers in layers {
+    for &layers in &front.layers {
         let spacing = a / layers as f64;
         let scene = cases::water_column(a, spacing).unwrap();
-        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+        let mut simulation = Simulation::new(scene, p).unwrap();
         let clock = Instant::now();
         let (mut z2, mut z3, mut sum) = (0.0, 0.0, 0.0);
         let samples: Vec<f64> = (4..=20).map(|k| 0.25 * k as f64).collect();
@@ -290,23 +560,20 @@ fn front_convergence() {
 }
 
 /// The viscous dam break of `tests/sph_dam_break.rs` (Huppert 1982; mu = 50 Pa s, a 0.1 x
-/// 0.1 m box) at several spacings (`SCC_HUPPERT_SPACINGS`, mm, default 10,5,2.5,1.25): the
-/// front against the similarity solution at t = 2, 4, 6, 8 s.
-fn huppert_convergence() {
+/// 0.1 m box) at several spacings: the front against the similarity solution at t = 2, 4, 6,
+/// 8 s.
+fn huppert_convergence(huppert: &Huppert) {
     let (rho, mu) = (1000.0, 50.0);
-    let spacings: Vec<f64> = std::env::var("SCC_HUPPERT_SPACINGS")
-        .ok()
-        .map(|v| v.split(',').filter_map(|l| l.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![10.0, 5.0, 2.5, 1.25]);
+    let p: Params<2> = params("huppert", &[&huppert.params]);
     println!(
         "| r0 (mm) | particles | x_N(2 s) | x_N(4 s) | x_N(6 s) | x_N(8 s) | x_N / similarity at 2 / 4 / 6 / 8 s | wall s |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    for mm in spacings {
+    for &mm in &huppert.spacings_mm {
         let fluid =
             Fluid { density: rho, rheology: scc::sph::Rheology::Newtonian { viscosity: mu } };
         let scene = cases::gravity_current(mm * 1e-3, fluid).unwrap();
-        let mut simulation = Simulation::new(scene, Params::default()).unwrap();
+        let mut simulation = Simulation::new(scene, p).unwrap();
         let clock = Instant::now();
         let (mut fronts, mut ratios) = (Vec::new(), Vec::new());
         for t in [2.0, 4.0, 6.0, 8.0] {
@@ -327,45 +594,17 @@ fn huppert_convergence() {
     }
 }
 
-/// Bingham slumps (tau_y 17 Pa, m = 1000 s, the 0.1 x 0.1 m box of `tests/sph_dam_break.rs`,
-/// r0 = 5 mm) over the plastic viscosity: the front and the heights (top particle + r0/2)
-/// over the lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))`, run straight to each
-/// reporting time (docs/SPH.md, Known limitations).
+/// Bingham slumps (tau_y 17 Pa, m = 1000 s, the 0.1 x 0.1 m box of `tests/sph_dam_break.rs`)
+/// over the plastic viscosity: the front and the heights (top particle + r0/2) over the
+/// lubrication profile `sqrt(2 tau_y (x_f - x)/(rho g))`, run straight to each reporting
+/// time (docs/SPH.md, Known limitations).
 ///
-/// Two measures of the height at a fraction of the front: the top particle within
-/// `SCC_BINGHAM_BAND` r0 (default 2, the test's 10 mm at 5 mm) over the profile at the
-/// band's centre (at 0.15 / 0.3 / 0.5 x_f, the earlier versions' measure, which reads a
-/// falling profile high), and over the profile's highest point in the band, at its upstream
-/// edge (at 0.15 ... 0.975 x_f). `SCC_BINGHAM_SPACINGS` (mm, e.g. `5,2.5`) and
-/// `SCC_BINGHAM_ETAS` (`eta:t1+t2+...`, e.g. `1.5:16+24+32`, reported at each time of one
-/// run) choose the runs; `SCC_BINGHAM_PARAMS` (`cfl=0.1,pressure_tolerance=1e-10,...`)
-/// overrides a few `Params` fields; `SCC_BINGHAM_PROFILE=prefix` writes the surface in bins
-/// of r0 for `tools/lubrication.py --profile`.
-fn bingham_slumps() {
+/// Two measures of the height at a fraction of the front: the top particle within `band_r0`
+/// r0 over the profile at the band's centre (at 0.15 / 0.3 / 0.5 x_f; it reads a falling
+/// profile high), and over the profile's highest point in the band, at its upstream edge
+/// (at 0.15 ... 0.975 x_f), the test's measure.
+fn bingham_slumps(bingham: &Bingham) {
     let (rho, tau) = (1000.0, 17.0);
-    let spacings: Vec<f64> = std::env::var("SCC_BINGHAM_SPACINGS")
-        .ok()
-        .map(|s| {
-            s.split(',').filter_map(|v| v.trim().parse::<f64>().ok()).map(|mm| 1e-3 * mm).collect()
-        })
-        .unwrap_or_else(|| vec![0.005]);
-    let runs: Vec<(f64, Vec<f64>)> = std::env::var("SCC_BINGHAM_ETAS")
-        .ok()
-        .map(|s| {
-            s.split(',')
-                .filter_map(|pair| {
-                    let (eta, times) = pair.split_once(':')?;
-                    let times: Vec<f64> =
-                        times.split('+').filter_map(|t| t.trim().parse().ok()).collect();
-                    Some((eta.trim().parse().ok()?, times))
-                })
-                .collect()
-        })
-        .unwrap_or_else(|| {
-            vec![(1.0, vec![3.0]), (1.5, vec![16.0]), (2.0, vec![16.0]), (5.0, vec![8.0])]
-        });
-    let band_r0: f64 =
-        std::env::var("SCC_BINGHAM_BAND").ok().and_then(|b| b.parse().ok()).unwrap_or(2.0);
     let centred = [0.15, 0.3, 0.5];
     let fractions = [0.15, 0.3, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.925, 0.95, 0.975];
     let list = |v: &[f64]| v.iter().map(|f| format!("{f}")).collect::<Vec<_>>().join(" / ");
@@ -377,18 +616,18 @@ fn bingham_slumps() {
     );
     println!("|---|---|---|---|---|---|---|---|");
     let lubrication = |front: f64, x: f64| analytic::lubrication_height(tau, rho, 9.81, front, x);
-    let params = bingham_params();
-    let profile = std::env::var("SCC_BINGHAM_PROFILE").ok();
-    for &spacing in &spacings {
-        let band = band_r0 * spacing;
-        for (eta, times) in &runs {
-            let eta = *eta;
+    let params: Params<2> = params("bingham", &[&bingham.params]);
+    for &mm in &bingham.spacings_mm {
+        let spacing = 1e-3 * mm;
+        let band = bingham.band_r0 * spacing;
+        for run in &bingham.runs {
+            let eta = run.eta;
             let rheology = scc::sph::Rheology::bingham(eta, tau, 1000.0);
             let fluid = Fluid { density: rho, rheology };
             let scene = cases::gravity_current(spacing, fluid).unwrap();
             let mut simulation = Simulation::new(scene, params).unwrap();
             let clock = Instant::now();
-            for &end in times {
+            for &end in &run.times {
                 simulation.advance_to(end - 1.0, |_| {}).unwrap();
                 let earlier = simulation.front_position(0).unwrap();
                 simulation.advance_to(end, |_| {}).unwrap();
@@ -407,7 +646,7 @@ fn bingham_slumps() {
                         format!("{:.2}", top(x) / lubrication(front, x - band))
                     })
                     .collect();
-                if let Some(path) = &profile {
+                if let Some(path) = &bingham.profile {
                     let file = format!("{path}-{}mm-eta{eta}-t{end}.csv", 1e3 * spacing);
                     write_surface(&simulation, spacing, &file);
                     println!("profile written to {file}");
@@ -420,42 +659,6 @@ fn bingham_slumps() {
                     clock.elapsed().as_secs_f64()
                 );
             }
-        }
-    }
-}
-
-/// `Params::default()` with the fields named in `SCC_BINGHAM_PARAMS` (`key=value,...`).
-fn bingham_params() -> Params<2> {
-    let mut params = Params::default();
-    if let Ok(set) = std::env::var("SCC_BINGHAM_PARAMS") {
-        set_params(&mut params, &set, "SCC_BINGHAM_PARAMS");
-    }
-    params
-}
-
-/// Sets the fields named in `set` (`key=value,...`; a bool as 0 or 1); `name` is for messages.
-fn set_params<const D: usize>(params: &mut Params<D>, set: &str, name: &str) {
-    for item in set.split(',').filter(|i| !i.trim().is_empty()) {
-        let (key, value) = item.split_once('=').unwrap_or_else(|| panic!("{name}: key=value"));
-        let value: f64 = value.trim().parse().unwrap_or_else(|_| panic!("{name}: a number"));
-        match key.trim() {
-            "cfl" => params.cfl = value,
-            "max_dt" => params.max_dt = value,
-            "smoothing_ratio" => params.smoothing_ratio = value,
-            "pressure_tolerance" => params.pressure_tolerance = value,
-            "viscosity_tolerance" => params.viscosity_tolerance = value,
-            "density_invariance" => params.density_invariance = value,
-            "shifting_coefficient" => params.shifting_coefficient = value,
-            "max_shift" => params.max_shift = value,
-            "free_surface_threshold" => params.free_surface_threshold = value,
-            "correction_min_determinant" => params.correction_min_determinant = value,
-            "surface_correction_min_determinant" => {
-                params.surface_correction_min_determinant = value
-            }
-            "incremental_pressure" => params.incremental_pressure = value != 0.0,
-            "free_flight_step" => params.free_flight_step = value != 0.0,
-            "reorder_interval" => params.reorder_interval = value as usize,
-            _ => panic!("{name}: unknown {key}"),
         }
     }
 }
@@ -484,25 +687,24 @@ fn spray_speeds(simulation: &Simulation<3>) -> (f64, f64) {
 }
 
 /// What sets the reference scene's step after t = 0.27 s, the corner jet, against the
-/// settings of the free surface and the gradient: under DFSPH's rule at its support, each
-/// variant of `SCC_JET_VARIANTS` (`name:key=value,...;name:...`, keys as `set_params`; an
-/// empty list after the colon is the rule alone) run to 0.45 s, with the steps, the largest
-/// fluid speed and the front every 0.05 s from 0.25 s.
-fn jet_probe() {
-    let times = [0.25, 0.3, 0.35, 0.4, 0.45];
+/// settings of the free surface and the gradient: each variant run to the last of `times`,
+/// with the steps, the largest fluid speed and the front at each.
+fn jet_probe(spec: &ReferenceScene, jet: &Jet) {
+    let times = &jet.times;
+    let list = times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(" / ");
     println!(
-        "| variant | steps at {} s | largest speed (m/s) (alone / with a fluid neighbour) | front (m) | volume error at {} s |",
-        times.map(|t| t.to_string()).join(" / "),
-        times[times.len() - 1]
+        "| variant | steps at {list} s | largest speed (m/s) (alone / with a fluid neighbour) | front (m) | volume error at {} s |",
+        times.last().copied().unwrap_or(0.0)
     );
     println!("|---|---|---|---|---|");
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    for (name, set, params) in rule_variant_list("SCC_JET_VARIANTS") {
-        let scene = reference_scene_build(Fluid::water(), scc::sph::Body::fixed("box"));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(spec.threads).build().unwrap();
+    for variant in &jet.variants {
+        let params: Params<3> = params(&variant.name, &[&jet.params, &variant.params]);
+        let scene = reference_scene_build(spec, Fluid::water(), scc::sph::Body::fixed("box"));
         let (mut steps, mut speeds, mut fronts) = (Vec::new(), Vec::new(), Vec::new());
         let volume_error = pool.install(|| {
             let mut simulation = Simulation::new(scene, params).unwrap();
-            for &t in &times {
+            for &t in times {
                 simulation.advance_to(t, |_| {}).unwrap();
                 steps.push(simulation.steps().to_string());
                 let (alone, clustered) = spray_speeds(&simulation);
@@ -512,7 +714,9 @@ fn jet_probe() {
             simulation.volume_error().unwrap()
         });
         println!(
-            "| {name} {set} | {} | {} | {} | {volume_error:.2e} |",
+            "| {} {} | {} | {} | {} | {volume_error:.2e} |",
+            variant.name,
+            shown(&variant.params),
             steps.join(" / "),
             speeds.join(" / "),
             fronts.join(" / ")
@@ -541,131 +745,70 @@ fn write_surface(simulation: &Simulation<2>, spacing: f64, file: &str) {
     std::fs::write(file, format!("x_low,x_high,top\n{}\n", rows.join("\n"))).unwrap();
 }
 
-/// The default (the two-level preconditioner, `sph::coarse`, aggregates of 4 r0, about 900
-/// of them here), side by side with Jacobi alone and with the pressure tolerance the sweep
-/// shows to give the same front.
-fn reference_settings(simulated: f64) {
-    let default = reference_scene(simulated, "default parameters", Params::default(), true);
-    let loose = Params { pressure_tolerance: 1e-4, ..Params::default() };
-    let loose = reference_scene(simulated, "pressure tolerance 1e-4", loose, true);
-    let jacobi = Params { pressure_coarse_cells: 0.0, ..Params::default() };
-    let jacobi = reference_scene(simulated, "Jacobi preconditioner only", jacobi, true);
-    for (label, run) in [("default", &default), ("tolerance 1e-4", &loose)] {
+/// The reference scene once per run of `reference.runs`, each then set beside the baseline.
+fn reference_runs(spec: &ReferenceScene, reference: &Reference) {
+    let runs: Vec<(&str, ReferenceRun)> = reference
+        .runs
+        .iter()
+        .map(|run| {
+            let params: Params<3> = params(&run.label, &[&run.params]);
+            (run.label.as_str(), reference_scene(spec, spec.time, &run.label, params, true))
+        })
+        .collect();
+    let Some(baseline) = &reference.baseline else { return };
+    let (_, base) = runs.iter().find(|(label, _)| label == baseline).unwrap();
+    for (label, run) in runs.iter().filter(|(label, _)| label != baseline) {
         println!(
-            "{label}: {:.2}x the wall time of Jacobi, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
-            run.wall / jacobi.wall,
-            1e3 * (run.front - jacobi.front),
+            "{label}: {:.2}x the wall time of {baseline}, front {:+.1} mm, volume error {:.2e} vs {:.2e}",
+            run.wall / base.wall,
+            1e3 * (run.front - base.front),
             run.volume_error,
-            jacobi.volume_error
+            base.volume_error
         );
     }
 }
 
-/// The free-flight step limit (`Params::free_flight_step`) against the CFL condition on
-/// every particle, side by side on the reference scene.
-fn free_flight(simulated: f64) {
-    // SCC_FREE_FLIGHT_FIRST=1 swaps the order (the second run of a pair tends to be slower);
-    // SCC_FREE_FLIGHT_RATIO=1.0 runs both at that h/r0.
-    let first = std::env::var("SCC_FREE_FLIGHT_FIRST").is_ok();
-    let smoothing_ratio = std::env::var("SCC_FREE_FLIGHT_RATIO")
-        .ok()
-        .and_then(|r| r.parse().ok())
-        .unwrap_or(Params::<3>::default().smoothing_ratio);
-    let base = Params { smoothing_ratio, ..Params::default() };
-    let all = || {
-        let params = Params { free_flight_step: false, ..base };
-        reference_scene(simulated, "CFL on every particle", params, true)
-    };
-    let free = || reference_scene(simulated, "free-flight limit (default)", base, true);
-    let (all, free) = in_order(first, all, free);
-    report_pair("free-flight limit", &free, &all, simulated);
-}
-
-/// The reference scene under the reference's own step rule. SPlisHSPlasH's DamBreakModel
-/// scene (`data/Scenes/DamBreakModel.json`: `cflMethod` 1, `cflFactor` 1,
-/// `cflMaxTimeStepSize` 0.005) takes `dt = cflFactor 0.4 d / v_max` with `d` the particle
-/// diameter, i.e. our spacing: CFL 0.4 in our terms, against our default 0.25. Both at its
-/// support (h/r0 = 1.0), side by side; `SCC_DFSPH_RULE_FIRST=1` swaps the order.
-fn dfsph_rule(simulated: f64) {
-    let ours = Params { smoothing_ratio: 1.0, ..Params::default() };
-    let theirs = dfsph_rule_params();
-    let run_ours = || reference_scene(simulated, "h/r0 = 1.0, CFL 0.25 (ours)", ours, true);
-    let run_theirs =
-        || reference_scene(simulated, "h/r0 = 1.0, CFL 0.4, max dt 5 ms (DFSPH's)", theirs, true);
-    let (ours, theirs) =
-        in_order(std::env::var("SCC_DFSPH_RULE_FIRST").is_ok(), run_ours, run_theirs);
-    report_pair("DFSPH's step rule", &theirs, &ours, simulated);
-}
-
-/// DFSPH's step rule at our default pressure tolerance (1e-6) and at 1e-4, the setting
-/// measured free on this scene (docs/BENCHMARKS.md, "Time step and pressure tolerance
-/// against the front"), side by side; `SCC_DFSPH_TOLERANCE_FIRST=1` runs 1e-4 first.
-fn dfsph_tolerance(simulated: f64) {
-    let tight = dfsph_rule_params();
-    let loose = Params { pressure_tolerance: 1e-4, ..tight };
-    let run_tight = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-6", tight, true);
-    let run_loose = || reference_scene(simulated, "DFSPH's rule, tolerance 1e-4", loose, true);
-    let (tight, loose) =
-        in_order(std::env::var("SCC_DFSPH_TOLERANCE_FIRST").is_ok(), run_tight, run_loose);
-    report_pair("pressure tolerance 1e-4 under DFSPH's rule", &loose, &tight, simulated);
-}
-
-/// The reference scene with the fluid SPlisHSPlasH's DamBreakModel scene file sets, under its
-/// step rule and at its support: `viscosityMethod` 1 (its "Standard" viscosity,
-/// `a_i = 2 (D + 2) nu sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij`,
-/// the Morris/Monaghan form of `nu laplacian v`) with `viscosity` 0.01, i.e. a kinematic
-/// viscosity of 0.01 m^2/s, mu = 10 Pa s at rho 1000; and `viscosityBoundary` left at 0,
-/// i.e. free-slip walls. Its surface tension (0.2, Becker & Teschner 2007) is not modelled
-/// here. Side by side with water in a no-slip box under the same rule;
-/// `SCC_DFSPH_FLUID_FIRST=1` runs the scene file's fluid first.
-fn dfsph_fluid(simulated: f64) {
-    let rule = dfsph_rule_params();
-    let water = || reference_scene(simulated, "water, no-slip box (DFSPH's rule)", rule, true);
-    let scene_file = || {
-        let fluid =
-            Fluid { density: 1000.0, rheology: scc::sph::Rheology::Newtonian { viscosity: 10.0 } };
-        let walls = scc::sph::Body {
-            condition: scc::sph::WallCondition::FreeSlip,
-            ..scc::sph::Body::fixed("box")
+/// A pair of runs of the reference scene, side by side, `run` reported against `base`.
+fn pair(spec: &ReferenceScene, pair: &Pair) {
+    let one = |side: &PairRun| {
+        let params: Params<3> = params(&side.label, &[&pair.params, &side.params]);
+        let fluid = match side.viscosity {
+            Some(viscosity) => {
+                Fluid { density: 1000.0, rheology: scc::sph::Rheology::Newtonian { viscosity } }
+            }
+            None => Fluid::water(),
         };
-        let label = "nu = 0.01 m^2/s, free-slip box (DFSPH's scene file, its rule)";
-        reference_scene_of(simulated, label, rule, fluid, walls, true)
+        let mut walls = scc::sph::Body::fixed("box");
+        if side.free_slip {
+            walls.condition = scc::sph::WallCondition::FreeSlip;
+        }
+        reference_scene_of(spec, spec.time, &side.label, params, fluid, walls, true)
     };
-    let (water, scene_file) =
-        in_order(std::env::var("SCC_DFSPH_FLUID_FIRST").is_ok(), water, scene_file);
-    report_pair("DFSPH's scene-file fluid", &scene_file, &water, simulated);
+    let (base, run) = if pair.run_first {
+        let run = one(&pair.run);
+        (one(&pair.base), run)
+    } else {
+        let base = one(&pair.base);
+        (base, one(&pair.run))
+    };
+    report_pair(&pair.what, &run, &base, spec.time);
 }
 
-/// The reference scene under DFSPH's rule once per variant of `SCC_RULE_VARIANTS`
-/// (`name:key=value,...;name:...`, keys as `set_params`, an empty list after the colon the
-/// rule alone), in that order, each compared with the first through [`report_pair`].
-fn rule_variants(simulated: f64) {
-    let mut first = None;
-    for (name, set, params) in rule_variant_list("SCC_RULE_VARIANTS") {
-        let run = reference_scene(simulated, &format!("{name} {set}"), params, true);
+/// The reference scene once per variant, in order, each compared with the first through
+/// [`report_pair`].
+fn rule_variants(spec: &ReferenceScene, variants: &Variants) {
+    let mut first: Option<(&str, ReferenceRun)> = None;
+    for variant in &variants.variants {
+        let params: Params<3> = params(&variant.name, &[&variants.params, &variant.params]);
+        let label = format!("{} {}", variant.name, shown(&variant.params));
+        let run = reference_scene(spec, spec.time, &label, params, true);
         match &first {
-            None => first = Some((name, run)),
+            None => first = Some((&variant.name, run)),
             Some((base_name, base)) => {
-                report_pair(&format!("{name} against {base_name}"), &run, base, simulated)
+                report_pair(&format!("{} against {base_name}", variant.name), &run, base, spec.time)
             }
         }
     }
-}
-
-/// The variants named in the environment variable `var` (`name:key=value,...;name:...`,
-/// default `rule:`): each name, its settings and DFSPH's rule with them applied.
-fn rule_variant_list(var: &str) -> Vec<(String, String, Params<3>)> {
-    let variants = std::env::var(var).unwrap_or_else(|_| "rule:".to_string());
-    variants
-        .split(';')
-        .filter(|v| !v.trim().is_empty())
-        .map(|variant| {
-            let (name, set) = variant.split_once(':').unwrap_or((variant, ""));
-            let mut params = dfsph_rule_params();
-            set_params(&mut params, set, var);
-            (name.to_string(), set.to_string(), params)
-        })
-        .collect()
 }
 
 /// One line comparing run `run` with the `base` it was run beside: steps, wall-time ratio,
@@ -686,94 +829,43 @@ fn report_pair(what: &str, run: &ReferenceRun, base: &ReferenceRun, simulated: f
     );
 }
 
-/// DFSPH's step rule at its support: CFL 0.4 in our terms, dt at most 5 ms, h/r0 = 1.0
-/// ([`dfsph_rule`]).
-fn dfsph_rule_params() -> Params<3> {
-    Params { smoothing_ratio: 1.0, cfl: 0.4, max_dt: 0.005, ..Params::default() }
-}
-
-/// Runs `a` then `b`, or `b` then `a` when `b_first` (the second run of a pair tends to be
-/// slower on these machines, so a comparison is run in both orders), and returns `(a, b)`.
-fn in_order<T>(b_first: bool, a: impl FnOnce() -> T, b: impl FnOnce() -> T) -> (T, T) {
-    if b_first {
-        let b = b();
-        (a(), b)
-    } else {
-        (a(), b())
-    }
-}
-
-/// Simulated seconds of the reference scene: `SCC_REFERENCE_TIME=0.2` for a quick look; the
-/// comparison with DFSPH is per simulated second, so 1 by default.
-fn reference_time() -> f64 {
-    std::env::var("SCC_REFERENCE_TIME").ok().and_then(|t| t.parse().ok()).unwrap_or(1.0)
-}
-
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let table = !args.iter().any(|a| a == "no-table");
-    if table {
+    // cargo passes `--bench` to a bench without the libtest harness.
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let config = load();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
         println!(
-            "| case | fluid particles | particle-steps/s, 1 thread | 2 threads | speed-up | time % neighbours / pressure / viscosity / other (2 threads) | bytes per particle |"
+            "cargo bench --bench sph -- [no-table] [MODE ...]\n\
+             modes (run in this order): {}\n\
+             settings: benches/sph.json, with the sections of the file SCC_BENCH_SPH names over \
+             it (checked: {} table cases, reference scene to {} s)",
+            MODES.join(", "),
+            config.table.cases.len(),
+            config.reference_scene.time
         );
-        println!("|---|---|---|---|---|---|---|");
-        for (label, n, steps) in [("2D", 10_000, 20), ("2D", 50_000, 10), ("2D", 200_000, 4)] {
-            let one = measure(column_2d(n), steps, 1);
-            let two = measure(column_2d(n), steps, 2);
-            row(label, &one, &two);
-            let _ = one.simulated;
+        return;
+    }
+    if let Some(unknown) = args.iter().find(|a| *a != "no-table" && !MODES.contains(&a.as_str())) {
+        panic!("unknown mode {unknown:?}: `cargo bench --bench sph -- --help` lists them");
+    }
+    if !args.iter().any(|a| a == "no-table") {
+        throughput_table(&config.table);
+    }
+    let spec = &config.reference_scene;
+    for mode in MODES.iter().filter(|m| args.iter().any(|a| a == *m)) {
+        match *mode {
+            "front" => front_convergence(&config.front),
+            "reference" => reference_runs(spec, &config.reference),
+            "free-flight" => pair(spec, &config.free_flight),
+            "dfsph-rule" => pair(spec, &config.dfsph_rule),
+            "rule-variants" => rule_variants(spec, &config.rule_variants),
+            "jet" => jet_probe(spec, &config.jet),
+            "dfsph-tolerance" => pair(spec, &config.dfsph_tolerance),
+            "dfsph-fluid" => pair(spec, &config.dfsph_fluid),
+            "bingham" => bingham_slumps(&config.bingham),
+            "huppert" => huppert_convergence(&config.huppert),
+            "reference-sweep" => reference_sweep(spec, &config.reference_sweep),
+            _ => unreachable!(),
         }
-        for (label, n, steps) in [("3D", 10_000, 10), ("3D", 50_000, 4)] {
-            let one = measure(column_3d(n), steps, 1);
-            let two = measure(column_3d(n), steps, 2);
-            row(label, &one, &two);
-        }
-    }
-    if args.iter().any(|a| a == "front") {
-        front_convergence();
-    }
-    if args.iter().any(|a| a == "reference") {
-        let simulated = reference_time();
-        // SCC_REFERENCE_RATIOS=1.0,1.3 runs the default parameters at these h/r0 instead (the
-        // support-radius table of docs/BENCHMARKS.md; DFSPH's support is 2 r0, h/r0 = 1).
-        if let Ok(ratios) = std::env::var("SCC_REFERENCE_RATIOS") {
-            for ratio in ratios.split(',').filter_map(|r| r.trim().parse::<f64>().ok()) {
-                let params = Params { smoothing_ratio: ratio, ..Params::default() };
-                let run = reference_scene(simulated, &format!("h/r0 = {ratio}"), params, true);
-                println!(
-                    "h/r0 = {ratio}: {} steps, {:.1} wall s, front {:.4} m, volume error {:.2e}",
-                    run.steps, run.wall, run.front, run.volume_error
-                );
-            }
-        } else {
-            reference_settings(simulated);
-        }
-    }
-    if args.iter().any(|a| a == "free-flight") {
-        free_flight(reference_time());
-    }
-    if args.iter().any(|a| a == "dfsph-rule") {
-        dfsph_rule(reference_time());
-    }
-    if args.iter().any(|a| a == "rule-variants") {
-        rule_variants(reference_time());
-    }
-    if args.iter().any(|a| a == "jet") {
-        jet_probe();
-    }
-    if args.iter().any(|a| a == "dfsph-tolerance") {
-        dfsph_tolerance(reference_time());
-    }
-    if args.iter().any(|a| a == "dfsph-fluid") {
-        dfsph_fluid(reference_time());
-    }
-    if args.iter().any(|a| a == "bingham") {
-        bingham_slumps();
-    }
-    if args.iter().any(|a| a == "huppert") {
-        huppert_convergence();
-    }
-    if args.iter().any(|a| a == "reference-sweep") {
-        reference_sweep(0.3);
     }
 }
