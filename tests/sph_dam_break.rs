@@ -151,7 +151,7 @@ fn water_surge_follows_martin_and_moyce_up_to_a_release_delay() {
 /// 0.25; a single sample jumps by a particle from one resolution to the next) at a/10, a/20
 /// and a/40. Measured: 3.962 / 4.142 / 4.195, increments 0.181 and 0.053, observed order
 /// 1.77, Richardson extrapolation 4.217 (a/20 1.8 % and a/40 0.5 % short of it). a/80
-/// (`SCC_FRONT_LAYERS=10,20,40,80 cargo bench --bench sph -- no-table front`) gives 4.2274,
+/// (the bench's `front` with `layers` [10, 20, 40, 80], docs/BENCHMARKS.md) gives 4.2274,
 /// increment 0.032: the increments keep shrinking, but at order 0.73 from a/20-a/40-a/80, so
 /// the rate is not yet a steady asymptotic one (Richardson from those three: 4.276, a/80
 /// 1.1 % short). Asserted: the mean rises with resolution, its

@@ -10,7 +10,8 @@ Prints the front x_N(t) and, for Bingham, h(x) at the sample points, so the SPH 
 compared at the same times rather than only once stopped.
 
 With --profile CSV (x_low,x_high,top per bin: the top of an SPH run's fluid, as written by
-`SCC_BINGHAM_PROFILE=... cargo bench --bench sph -- no-table bingham`), the bins are compared
+`cargo bench --bench sph -- no-table bingham` with a `profile` prefix in the `bingham`
+section of its settings file, docs/SPH.md), the bins are compared
 with the highest h of the 1D solution over each bin at the last of --times, and with the
 stopped profile (the critical state at the 1D front).
 

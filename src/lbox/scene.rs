@@ -37,7 +37,7 @@
 //! the half box computes the full box's symmetric flow. The floor, gate, hopper back wall
 //! and end wall run on across the plane by a wall depth, as they do in the full box, for the
 //! images to see. (A first version closed the half box with a free-slip wall of dummy
-//! particles; it changed t400 by 11 % and H2/H1 by 0.12 at 16.7 mm, docs/BENCHMARKS.md.)
+//! particles; it changed t400 by 11 % and H2/H1 by 0.12 at 16.7 mm, docs/CHANGELOG.md.)
 
 use crate::Result;
 use crate::lbox::config::LboxConfig;
