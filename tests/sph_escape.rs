@@ -4,7 +4,6 @@
 //! A 2D water column a x 2a (a = 0.1 m) collapses in a tank 2a long whose walls are only
 //! a/2 high: the surge runs up the far wall and over it, out of the domain.
 
-use scc::persist::{Reader, Writer};
 use scc::sph::scene::cases::WALL_LAYERS;
 use scc::sph::scene::{Fluid, Scene, cases};
 use scc::sph::{Escape, Params, Simulation, Vector};
@@ -54,10 +53,8 @@ fn a_splash_over_the_wall_is_removed_and_counted_not_an_error() {
 
     // Save after the loss and restore into a fresh run of the same scene: the two continue
     // bit for bit.
-    let mut w = Writer::default();
-    sim.save_state(&mut w);
     let mut copy = Simulation::new(low_tank(), params(true)).unwrap();
-    copy.restore_state(&mut Reader::new(&w.0)).unwrap();
+    copy.restore(sim.state()).unwrap();
     assert_eq!(copy.escaped(), lost);
     sim.advance_to(0.65, |_| {}).unwrap();
     copy.advance_to(0.65, |_| {}).unwrap();

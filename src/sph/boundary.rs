@@ -164,11 +164,6 @@ impl<const D: usize> Motion<D> {
             Motion::Prescribed { velocity, .. } => velocity(t),
         }
     }
-
-    /// Mean acceleration over `[t, t + dt]`.
-    pub fn acceleration(&self, t: f64, dt: f64) -> Vector<D> {
-        (self.velocity(t + dt) - self.velocity(t)) / dt
-    }
 }
 
 /// A rigid boundary made of wall particles.

@@ -58,7 +58,7 @@ impl<const D: usize> Unknown for super::Vector<D> {
 }
 
 /// What a solve achieved.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SolveReport {
     /// CG iterations taken.
     pub iterations: usize,

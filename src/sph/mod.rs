@@ -11,7 +11,11 @@
 //!   ([`free_surface`]) and density-invariance feedback;
 //! - [`boundary`]: dummy wall particles, moving bodies, Adami pressure, no-slip/slip/friction;
 //! - [`shifting`], [`timestep`], [`linear_solver`], and [`scene`] builders;
-//! - [`analytic`]: the closed-form answers the verification cases are measured against.
+//! - [`analytic`]: the closed-form answers the verification cases are measured against;
+//! - [`simulation`]: the [`Simulation`] and its saved state ([`SphState`]); `particles`: its
+//!   per-particle arrays, permuted and filtered as one; `step`: the step as a list of named
+//!   stages (`neighbour_phase`, `time_step`, `predictor`, `projection`, `density_correction`,
+//!   `advection`), each with its timer ([`Timings`]).
 //!
 //! ```
 //! use scc::sph::{Params, Simulation, Vector, scene::{Fluid, cases}};
@@ -29,11 +33,13 @@ pub mod free_surface;
 pub mod kernel;
 pub mod linear_solver;
 pub mod neighbours;
+mod particles;
 pub mod pressure;
 pub mod rheology;
 pub mod scene;
 pub mod shifting;
 pub mod simulation;
+mod step;
 pub mod timestep;
 pub mod viscosity;
 
@@ -41,10 +47,11 @@ pub use boundary::{Body, Motion, WallCondition};
 pub use linear_solver::SolveReport;
 pub use rheology::Rheology;
 pub use scene::{Fluid, Scene};
-pub use simulation::{ParticleKind, Simulation};
+pub use simulation::{ParticleKind, Simulation, SphState};
 
 use crate::error::check;
 use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
 
 /// A point or vector in `D` dimensions (m, m/s, ...).
 pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;
@@ -260,10 +267,12 @@ impl<const D: usize> Escape<D> {
 }
 
 /// Wall-clock seconds spent in the parts of a step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Timings {
     /// Cell grid, neighbour lists, kernel sums, free-surface flags.
     pub neighbours: f64,
+    /// The choice of the time step (speeds, limits).
+    pub time_step: f64,
     /// Strain rates, effective viscosity, implicit viscous solve.
     pub viscosity: f64,
     /// Pressure Poisson solve and gradient.
@@ -275,7 +284,7 @@ pub struct Timings {
 }
 
 /// Report of one step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct StepInfo {
     /// Steps taken so far.
     pub step: u64,
@@ -297,6 +306,7 @@ pub struct StepInfo {
     pub wall_contacts: usize,
     /// Relative fluid volume change since t = 0, at the start of the step.
     pub volume_error: f64,
-    /// Where the time went.
+    /// Where the time went; wall-clock, so never serialised (a saved report reads zeros).
+    #[serde(skip)]
     pub timings: Timings,
 }

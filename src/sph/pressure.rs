@@ -8,11 +8,12 @@
 //! divergence exactly, particle volumes drift; the source is blended with a density-invariance
 //! term (Asai et al. 2012), `+ gamma rho (theta0 - theta_i) / (theta0 dt t_r)` (`theta` the
 //! kernel number density), which feeds the accumulated compression or expansion back into the
-//! pressure. Asai et al. use `t_r = dt`; then the velocity correction grows like `1/dt`, and
-//! since a larger velocity shrinks the CFL step, a compressed pair of particles can run away
-//! (measured: the slow Bingham slump blew up within a few steps). We use
-//! `t_r = max(dt, c_f sqrt(h / |g|))`, the step of a fluid at rest, so the correction per unit
-//! time is bounded and the quiescent case is unchanged. In the free-surface region only compression is fed back: there the number
+//! pressure. The step uses Asai et al.'s `t_r = dt` (`PressureProblem::relaxation_time`), so the
+//! velocity correction grows like `1/dt`; since a larger velocity shrinks the CFL step, a
+//! compressed pair of particles can run away (measured: the slow Bingham slump blew up within
+//! a few steps). A `t_r = max(dt, c_f sqrt(h / |g|))`, the step of a fluid at rest, would bound
+//! the correction per unit time; it is not what the step passes (changing it changes every
+//! result). In the free-surface region only compression is fed back: there the number
 //! density is low because the support is truncated, not because the fluid expanded, and
 //! correcting it would glue the surface layer to the bulk.
 //!
@@ -48,8 +49,6 @@ use rayon::prelude::*;
 pub struct PressureProblem<'a, const D: usize> {
     /// Neighbourhoods of the fluid particles.
     pub list: &'a NeighbourList<D>,
-    /// Bonet-Lok matrices.
-    pub correction: &'a [Matrix<D>],
     /// Kernel number density of each fluid particle.
     pub number_density: &'a [f64],
     /// Number density of a complete neighbourhood at rest.
@@ -70,10 +69,11 @@ pub struct PressureProblem<'a, const D: usize> {
     pub dt: f64,
     /// Density-invariance weight gamma.
     pub density_invariance: f64,
-    /// Time scale of the density-invariance feedback (s), at least `dt`.
+    /// Time scale `t_r` of the density-invariance feedback (s); the step passes `dt`.
     pub relaxation_time: f64,
-    /// Gradient `G_i` of the deferred Laplacian correction (the hydrostatic `rho g`).
-    pub previous_gradient: &'a [Vector<D>],
+    /// Gradient `G` of the deferred Laplacian correction, the same at every particle: the
+    /// hydrostatic `rho g` (Pa/m).
+    pub deferred_gradient: Vector<D>,
     /// What is solved for.
     pub mode: PressureMode,
     /// Positions of the fluid particles (for the coarse level's aggregates).
@@ -141,12 +141,6 @@ pub fn solve<const D: usize>(
 ) -> SolveReport {
     let list = problem.list;
     let n = list.len();
-    let divergence = match problem.mode {
-        PressureMode::Projection => velocity_divergence(problem),
-        PressureMode::DensityCorrection => Vec::new(),
-    };
-    let rho = problem.density;
-    let dt = problem.dt;
     let diagonal: Vec<f64> = (0..n)
         .into_par_iter()
         .map(|i| list.fluid_pairs(i).map(|k| list.laplacian[k]).sum())
@@ -155,42 +149,7 @@ pub fn solve<const D: usize>(
         .into_par_iter()
         .map(|i| !problem.surface[i] && diagonal[i] > 1e-12 * problem.volume.powf(-2.0 / D as f64))
         .collect();
-    let mut rhs: Vec<f64> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            if !active[i] {
-                return 0.0;
-            }
-            let mut compression = (problem.number_density[i] - problem.reference_number_density)
-                / problem.reference_number_density;
-            if problem.surface_region[i] {
-                compression = compression.max(0.0);
-            }
-            let invariance =
-                problem.density_invariance * rho * compression / (dt * problem.relaxation_time);
-            if problem.mode == PressureMode::DensityCorrection {
-                return invariance;
-            }
-            let source = rho / dt * divergence[i] - invariance;
-            let mut wall_term = 0.0;
-            let mut first_moment = Vector::<D>::zeros();
-            for k in list.pairs(i) {
-                first_moment -= list.offset[k] * list.laplacian[k];
-            }
-            wall_term -= first_moment.dot(&problem.previous_gradient[i]);
-            for k in list.wall_pairs(i) {
-                let (_, body) = problem.walls.of(list.index[k] as usize);
-                wall_term += list.laplacian[k]
-                    * (mirror_pressure(
-                        0.0,
-                        rho,
-                        &body.gravity_minus_acceleration,
-                        &-list.offset[k],
-                    ));
-            }
-            wall_term - source
-        })
-        .collect();
+    let mut rhs = right_hand_side(problem, &active);
     let dirichlet = active.iter().filter(|&&a| !a).count();
     let active_count = n - dirichlet;
     if dirichlet == 0 && active_count > 0 {
@@ -266,6 +225,56 @@ pub fn solve<const D: usize>(
         pressure.par_iter_mut().for_each(|p| *p = p.max(0.0));
     }
     report
+}
+
+/// The right-hand side of the Poisson equation at every fluid particle (0 in the Dirichlet
+/// rows, `!active`): the projection's source and the known wall and deferred-correction
+/// terms, or the density-invariance source alone ([`PressureMode::DensityCorrection`]).
+fn right_hand_side<const D: usize>(problem: &PressureProblem<'_, D>, active: &[bool]) -> Vec<f64> {
+    let list = problem.list;
+    let n = list.len();
+    let divergence = match problem.mode {
+        PressureMode::Projection => velocity_divergence(problem),
+        PressureMode::DensityCorrection => Vec::new(),
+    };
+    let rho = problem.density;
+    let dt = problem.dt;
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            if !active[i] {
+                return 0.0;
+            }
+            let mut compression = (problem.number_density[i] - problem.reference_number_density)
+                / problem.reference_number_density;
+            if problem.surface_region[i] {
+                compression = compression.max(0.0);
+            }
+            let invariance =
+                problem.density_invariance * rho * compression / (dt * problem.relaxation_time);
+            if problem.mode == PressureMode::DensityCorrection {
+                return invariance;
+            }
+            let source = rho / dt * divergence[i] - invariance;
+            let mut wall_term = 0.0;
+            let mut first_moment = Vector::<D>::zeros();
+            for k in list.pairs(i) {
+                first_moment -= list.offset[k] * list.laplacian[k];
+            }
+            wall_term -= first_moment.dot(&problem.deferred_gradient);
+            for k in list.wall_pairs(i) {
+                let (_, body) = problem.walls.of(list.index[k] as usize);
+                wall_term += list.laplacian[k]
+                    * (mirror_pressure(
+                        0.0,
+                        rho,
+                        &body.gravity_minus_acceleration,
+                        &-list.offset[k],
+                    ));
+            }
+            wall_term - source
+        })
+        .collect()
 }
 
 /// Corrected pressure gradient `grad p_i = sum_j V_j (p_j - p_i) B_i grad W_ij` (Pa/m), walls
