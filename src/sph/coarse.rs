@@ -40,6 +40,9 @@ impl CoarseLevel {
     /// Returns `None` when there are fewer than `min_aggregates` aggregates (too little depth
     /// for the coarse solve to pay, see [`crate::sph::Params::pressure_coarse_min_aggregates`])
     /// or the factorisation fails; the caller then falls back to Jacobi.
+    // Longer than 120 lines: aggregation, Galerkin rows and factorisation are one sequence,
+    // each part read once by the next; kept together so the numbering the rows rely on is
+    // visible where it is made.
     pub fn build<const D: usize>(
         list: &NeighbourList<D>,
         positions: &[Vector<D>],

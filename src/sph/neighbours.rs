@@ -533,6 +533,9 @@ impl<const D: usize> NeighbourList<D> {
     /// [`NeighbourList::build`] into this list's storage. A list is ~50 bytes per pair
     /// (200 MB for the 59k-particle reference scene); allocating it afresh every step costs
     /// page faults that measured 20 % of the step, so the buffers are kept.
+    // Longer than 120 lines: one pass of the hottest loop of a step, whose chunks write into
+    // regions borrowed from six arrays of the list at once; cut apart, the regions, the
+    // scratch and the grids would all have to cross function boundaries with their borrows.
     pub fn rebuild(
         &mut self,
         positions: &[Vector<D>],
