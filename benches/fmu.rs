@@ -19,7 +19,12 @@ const STEP: f64 = 0.05;
 const STEPS: usize = 10;
 
 fn config() -> LboxConfig {
-    LboxConfig { dimension: scc::apparatus::Dimension::Two, spacing: 0.0125, gate_lift_time: 0.1, ..Default::default() }
+    LboxConfig {
+        dimension: scc::apparatus::Dimension::Two,
+        spacing: 0.0125,
+        gate_lift_time: 0.1,
+        ..Default::default()
+    }
 }
 
 fn direct() -> (f64, f64) {

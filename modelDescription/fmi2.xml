@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Reviewed source of the FMI 2.0 model description of the L-box FMU (shared/spec/fmu.md).
-     Every variable must match src/fmi/lbox_variables.rs: `scc-fmu` and a test check it. -->
+<!-- The FMI 2.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
+     `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
+     A test fails when this file differs from what the tables give. -->
 <fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{5c1b3a52-7e0f-4a4e-9d2b-3f6c0a8e1d47}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -27,7 +28,7 @@
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"><Real unit="s"/></ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous"><Real start="1.0" unit="s"/></ScalarVariable>
+    <ScalarVariable name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous"><Real start="1" unit="s"/></ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="30" unit="Pa"/></ScalarVariable>
     <!-- index 4 -->

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Reviewed source of the FMI 3.0 model description of the L-box FMU (shared/spec/fmu.md).
-     Every variable must match src/fmi/lbox_variables.rs: `scc-fmu` and a test check it.
-     The aggregate counts also appear as the arrays agg_passed and agg_section.
+<!-- The FMI 3.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
+     `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
+     A test fails when this file differs from what the tables give.
      Units are given through declared types (TypeDefinitions), which the standard makes
      equivalent to a unit attribute: the `fmi` crate 0.8.0 (fmi-schema 0.8.0) refuses a unit
      attribute on a Float64 variable (docs/FMU.md, "A second importer"). -->
@@ -39,7 +39,7 @@
   <DefaultExperiment startTime="0" stopTime="5" stepSize="0.05"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" declaredType="Time"/>
-    <Float64 name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous" start="1.0" declaredType="Time"/>
+    <Float64 name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous" start="1" declaredType="Time"/>
     <Float64 name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="30" declaredType="Stress"/>
     <Float64 name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="9" declaredType="Viscosity"/>
     <Float64 name="density" valueReference="10" description="Mix density" causality="parameter" variability="fixed" start="2310" declaredType="Density"/>
@@ -68,7 +68,7 @@
     <Float64 name="agg_section_12_16" valueReference="42" description="Mean count 12-16 mm cut by sections A-A and B-B" causality="output" variability="continuous"/>
     <Float64 name="agg_section_8_12" valueReference="43" description="Mean count 8-12 mm cut by sections A-A and B-B" causality="output" variability="continuous"/>
     <Int32 name="agg_passed" valueReference="100" description="Aggregates per class that passed the bars" causality="output" variability="discrete"><Dimension start="4"/></Int32>
-    <Float64 name="agg_section" valueReference="101" description="Mean count per class cut by sections A-A and B-B" causality="output" variability="discrete"><Dimension start="4"/></Float64>
+    <Float64 name="agg_section" valueReference="101" description="Mean count per class cut by sections A-A and B-B" causality="output" variability="continuous"><Dimension start="4"/></Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20"/>

@@ -78,7 +78,10 @@ fn fmu() -> Fmi2Component {
     let c = unsafe { fmi2Instantiate(c"h".as_ptr(), 1, token.as_ptr(), null(), null(), 0, 0) };
     assert!(!c.is_null());
     set_int(c, vr("dimension"), 2);
-    assert_eq!(set_real(c, &[vr("particle_spacing"), vr("gate_lift_time")], &[0.025, 0.0]), FMI2_OK);
+    assert_eq!(
+        set_real(c, &[vr("particle_spacing"), vr("gate_lift_time")], &[0.025, 0.0]),
+        FMI2_OK
+    );
     c
 }
 
@@ -247,7 +250,10 @@ fn a_refused_advance_leaves_the_run_exactly_as_before_it() {
 fn a_refused_set_applies_none_of_its_values() {
     let c = fmu();
     let before = real(c, vr("yield_stress"));
-    assert_eq!(set_real(c, &[vr("yield_stress"), vr("plastic_viscosity")], &[77.0, -1.0]), FMI2_ERROR);
+    assert_eq!(
+        set_real(c, &[vr("yield_stress"), vr("plastic_viscosity")], &[77.0, -1.0]),
+        FMI2_ERROR
+    );
     assert_eq!(real(c, vr("yield_stress")), before, "yield_stress not half applied");
     initialise(c, None);
     assert_eq!(set_real(c, &[vr("yield_stress"), vr("gate_lift_time")], &[77.0, 1e-4]), FMI2_ERROR);

@@ -2,6 +2,7 @@
 //! next to the thesis's data, the CSV/SVG/VTK files it writes, and errors naming the bad
 //! argument (exit 2).
 
+use scc::apparatus::Apparatus;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -58,12 +59,18 @@ fn run_writes_a_parseable_time_series_profile_and_vtk_snapshots() {
         assert!(text.contains(needle), "missing {needle:?} in\n{text}");
     }
 
-    // CSV: every LboxObservation field, one row per 5 ms sample from t = 0 to 1.5 s.
+    // CSV: one column per output of the L-box's table, named as the FMU names it, one row per
+    // 5 ms sample from t = 0 to 1.5 s.
     let mut reader = csv::Reader::from_path(&csv).unwrap();
     let headers = reader.headers().unwrap().clone();
-    assert_eq!(headers.len(), 18, "{headers:?}");
-    let time = headers.iter().position(|h| h == "time_s").unwrap();
-    let front = headers.iter().position(|h| h == "flow_front_m").unwrap();
+    let outputs = scc::lbox::LboxApparatus::outputs();
+    let names: Vec<&str> = outputs.iter().map(|o| o.name).collect();
+    assert_eq!(headers.iter().collect::<Vec<_>>(), names);
+    for name in ["time", "flow_front", "H1", "H2", "H2_H1", "t200", "flow_stopped"] {
+        assert!(names.contains(&name), "{name}: the FMU's names head the columns");
+    }
+    let time = headers.iter().position(|h| h == "time").unwrap();
+    let front = headers.iter().position(|h| h == "flow_front").unwrap();
     let rows: Vec<Vec<f64>> = reader
         .records()
         .map(|r| r.unwrap().iter().map(|v| v.parse::<f64>().unwrap()).collect())
@@ -267,4 +274,43 @@ fn aggregates_prints_each_class_beside_tables_7_2_and_7_5() {
         assert!(c["mean_height_before"].as_f64().unwrap() > 0.0, "{c}");
     }
     assert!((v["result"]["time"].as_f64().unwrap() - 0.3).abs() < 1e-9);
+}
+
+/// The CSV columns renamed with the output table keep their old names for one release
+/// (`--csv-names legacy`), and the JSON carries both keys.
+#[test]
+fn the_legacy_csv_names_and_json_keys_are_kept_for_one_release() {
+    let dir = scratch("legacy");
+    let (current, legacy) = (dir.join("current.csv"), dir.join("legacy.csv"));
+    let run = |csv: &std::path::Path, names: &str| {
+        let mut args = vec!["--json", "lbox", "run", "--mix", "60C"];
+        args.extend(["--dim", "2", "--spacing", "25mm", "--end-time", "0.1"]);
+        args.extend(["--csv", csv.to_str().unwrap(), "--csv-names", names]);
+        let o = scc(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str::<serde_json::Value>(&stdout(&o)).unwrap()
+    };
+    let v = run(&current, "current");
+    run(&legacy, "legacy");
+    let header = |p: &std::path::Path| {
+        std::fs::read_to_string(p).unwrap().lines().next().unwrap().to_string()
+    };
+    assert_eq!(
+        header(&legacy),
+        "time_s,flow_front_m,h1_m,h2_m,h2_h1,t200_s,t400_s,stopped,agg_passed_ge_20,\
+         agg_passed_16_20,agg_passed_12_16,agg_passed_8_12,agg_section_ge_20,agg_section_16_20,\
+         agg_section_12_16,agg_section_8_12,kinetic_energy_j,volume_error"
+    );
+    let body = |p: &std::path::Path| {
+        std::fs::read_to_string(p).unwrap().lines().skip(1).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(body(&current), body(&legacy), "the same numbers under either header");
+    let r = &v["result"];
+    for (new, old) in [("H1", "h1"), ("H2_H1", "h2_h1"), ("flow_stopped", "stopped")] {
+        assert_eq!(r[new], r[old], "{new} and its old name {old}");
+        assert!(!r[new].is_null(), "{new}");
+    }
+    assert_eq!(r["agg_passed_ge20"], r["agg_passed"][0]);
+    assert_eq!(r["agg_section_8_12"], r["agg_section"][3]);
+    std::fs::remove_dir_all(dir).ok();
 }

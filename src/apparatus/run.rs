@@ -149,7 +149,8 @@ impl<A: Apparatus> Run<A> {
             let dt = next - self.time;
             self.time = next;
             self.apparatus.between_samples(&self.engine, next, dt)?;
-            self.observation = self.apparatus.measure(&self.engine, self.time, &self.observation)?;
+            self.observation =
+                self.apparatus.measure(&self.engine, self.time, &self.observation)?;
             progress(&self.observation);
             if self.time < t_end - 1e-12 && self.control.wants_early_return(self.time) {
                 return Err(Error::Cancelled(format!(

@@ -124,8 +124,8 @@ pub struct Output<O> {
     pub description: &'static str,
     /// How it is read.
     pub read: fn(&O) -> Value,
-    /// The name it had in the CLI's CSV and JSON before this table (kept as an alias for
-    /// one release: `--csv-names legacy`, and an extra JSON key).
+    /// The CSV column name it had before this table (kept for one release: the CLI's
+    /// `--csv-names legacy`).
     pub legacy: Option<&'static str>,
 }
 
@@ -188,18 +188,12 @@ pub fn csv_row<O>(outputs: &[Output<O>], observation: &O) -> String {
     outputs.iter().map(|o| (o.read)(observation).csv()).collect::<Vec<_>>().join(",")
 }
 
-/// `observation` as a JSON object keyed by the table's names, with the legacy names as
-/// extra keys for one release.
-pub fn json_object<O>(outputs: &[Output<O>], observation: &O) -> serde_json::Value {
-    let mut map = serde_json::Map::new();
-    for o in outputs {
-        let value = (o.read)(observation).json();
-        if let Some(old) = o.legacy {
-            map.insert(old.to_string(), value.clone());
-        }
-        map.insert(o.name.to_string(), value);
-    }
-    serde_json::Value::Object(map)
+/// `observation` as a JSON object keyed by the table's names.
+pub fn json_object<O>(
+    outputs: &[Output<O>],
+    observation: &O,
+) -> serde_json::Map<String, serde_json::Value> {
+    outputs.iter().map(|o| (o.name.to_string(), (o.read)(observation).json())).collect()
 }
 
 /// The problems of a pair of tables: repeated names or ids, arrays pointing at no output.

@@ -18,11 +18,11 @@ use std::sync::{Arc, LazyLock, Mutex, MutexGuard};
 use std::time::Duration;
 
 use super::{SccStatus, guard, input, output, write};
+use crate::apparatus::{Dimension, RunControl};
+use crate::lbox::Lbox;
 use crate::lbox::config::{DEFAULT_MAX_PARTICLES, LboxConfig, LboxObservation};
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::apparatus::{Dimension, RunControl};
-use crate::lbox::Lbox;
 use crate::{Error, Result};
 
 /// Configuration of an L-box run. SI units. Fill with `scc_lbox_config_default`.
@@ -407,4 +407,55 @@ pub unsafe extern "C" fn scc_lbox_observe(
         unsafe { write(out, observation) };
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::apparatus::Apparatus;
+    use crate::lbox::LboxApparatus;
+
+    /// The fields of a struct in the committed header, in order, with arrays named once.
+    fn header_fields(name: &str) -> Vec<String> {
+        let header = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/include/scc.h"));
+        let body = header
+            .split(&format!("typedef struct {name} {{"))
+            .nth(1)
+            .and_then(|rest| rest.split(&format!("}} {name};")).next())
+            .unwrap_or_else(|| panic!("{name} is not in scc.h"));
+        body.lines()
+            .map(str::trim)
+            .filter(|l| l.ends_with(';') && !l.starts_with("//") && !l.starts_with('*'))
+            .map(|l| {
+                let field = l.trim_end_matches(';').split_whitespace().last().unwrap();
+                field.split('[').next().unwrap().to_string()
+            })
+            .collect()
+    }
+
+    /// Every output of the L-box's table is a field of `SccLboxObservation`, under the
+    /// table's name in lower case (the classes of `agg_*_<class>` as the elements of one
+    /// array), and the struct holds nothing the table lacks.
+    #[test]
+    fn the_c_observation_has_a_field_for_every_output_of_the_table() {
+        let fields = header_fields("SccLboxObservation");
+        // `stopped` predates the table (`flow_stopped`); the C name stays for source
+        // compatibility, since C has no aliases.
+        let c_name = |name: &str| match name {
+            "flow_stopped" => "stopped".to_string(),
+            n if n.starts_with("agg_passed_") => "agg_passed".to_string(),
+            n if n.starts_with("agg_section_") => "agg_section".to_string(),
+            n => n.to_lowercase(),
+        };
+        let mut expected: Vec<String> = Vec::new();
+        for o in LboxApparatus::outputs() {
+            let name = c_name(o.name);
+            if !expected.contains(&name) {
+                expected.push(name);
+            }
+        }
+        expected.sort();
+        let mut fields_sorted = fields.clone();
+        fields_sorted.sort();
+        assert_eq!(fields_sorted, expected, "scc.h fields {fields:?}");
+    }
 }

@@ -523,9 +523,8 @@ impl Instance {
     /// name, then every field (the model checks its own).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState, Status> {
         let fail = |why: &str| self.error(&format!("cannot deserialize FMU state: {why}"));
-        let envelope: Envelope =
-            crate::persist::decode(STATE_KIND, STATE_FORMAT_VERSION, bytes)
-                .map_err(|e| fail(e.message()))?;
+        let envelope: Envelope = crate::persist::decode(STATE_KIND, STATE_FORMAT_VERSION, bytes)
+            .map_err(|e| fail(e.message()))?;
         let Envelope { identity, build, phase, terminated, start_time, stop_time: stop, model } =
             envelope;
         let ours = self.model.identity();

@@ -1,6 +1,6 @@
 //! Writes the modelDescription.xml of a served model (FMI 2.0 or 3.0) from its variable table,
 //! so the reviewed XML sources in `modelDescription/` are the table's output: `scc-fmu
-//! describe` regenerates them, and a test fails when a committed one is stale.
+//! --describe` regenerates them, and a test fails when a committed one is stale.
 
 use super::instance::LOG_CATEGORIES;
 use super::model::{Causality, CoSimModel, Value, VarType, Variability, Variable};
@@ -74,13 +74,12 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
     let fmi3 = version == FmiVersion::Three;
     let mut x = String::new();
     let id = model.identifier;
-    let (what, token_attr) =
-        if fmi3 { ("3.0", "instantiationToken") } else { ("2.0", "guid") };
+    let (what, token_attr) = if fmi3 { ("3.0", "instantiationToken") } else { ("2.0", "guid") };
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
         "<!-- The FMI {what} model description of the {id} FMU (docs/contracts/fmu.md), written by\n     \
-         `scc-fmu describe` from the tables of the `{}` apparatus; reviewed and committed.\n     \
+         `scc-fmu --describe` from the tables of the `{}` apparatus; reviewed and committed.\n     \
          A test fails when this file differs from what the tables give.{} -->",
         model.apparatus,
         if fmi3 {
@@ -138,7 +137,8 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
     }
     x.push_str("  </LogCategories>\n");
     let (t0, t1, h) = model.default_experiment;
-    let _ = writeln!(x, r#"  <DefaultExperiment startTime="{t0}" stopTime="{t1}" stepSize="{h}"/>"#);
+    let _ =
+        writeln!(x, r#"  <DefaultExperiment startTime="{t0}" stopTime="{t1}" stepSize="{h}"/>"#);
     x.push_str("  <ModelVariables>\n");
     for (index, v) in variables.iter().enumerate() {
         if fmi3 {
@@ -265,7 +265,7 @@ mod tests {
                 let written = model_description(model, version);
                 assert!(
                     committed == written,
-                    "{file} is stale: run `cargo run --release --bin scc-fmu -- describe` and \
+                    "{file} is stale: run `cargo run --release --bin scc-fmu -- --describe modelDescription` and \
                      review the diff"
                 );
                 let desc = description::parse(&written).unwrap();

@@ -240,8 +240,12 @@ impl Apparatus for LboxApparatus {
             return Ok(());
         };
         let support = sim.kernel().support();
-        let grid =
-            CellGrid::build(sim.positions(), 0..sim.fluid_count(), support, &sim.scene().periodicity)?;
+        let grid = CellGrid::build(
+            sim.positions(),
+            0..sim.fluid_count(),
+            support,
+            &sim.scene().periodicity,
+        )?;
         let gravity = -sim.params().gravity[2];
         let edge = self.gate.edge_height(time);
         tracking::advect(
@@ -377,7 +381,9 @@ impl Apparatus for LboxApparatus {
         if dynamic.arrivals.times.len() != dynamic.arrivals.distances.len()
             || dynamic.arrivals.distances != self.arrivals.distances
         {
-            return Err(Error::InvalidArgument("L-box state: arrival state is inconsistent".into()));
+            return Err(Error::InvalidArgument(
+                "L-box state: arrival state is inconsistent".into(),
+            ));
         }
         self.arrivals = dynamic.arrivals;
         self.stop = dynamic.stop;

@@ -70,7 +70,9 @@ impl StopDetector {
             && self.level_tolerance > 0.0
             && finite(self.hold_time)
             && self.hold_time > 0.0
-            && self.calm_since.is_none_or(|(t, levels)| finite(t) && levels.iter().all(|v| finite(*v)))
+            && self
+                .calm_since
+                .is_none_or(|(t, levels)| finite(t) && levels.iter().all(|v| finite(*v)))
             && self.stopped_at.is_none_or(finite)
     }
 

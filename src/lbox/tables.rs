@@ -3,8 +3,10 @@
 //! XMLs, the CLI's CSV and JSON columns and the check of the C struct `SccLboxObservation`
 //! come from these tables.
 
-use crate::apparatus::table::{Causality, Output, OutputArray, Setting, Value, VarType, Variability};
 use crate::apparatus::Dimension;
+use crate::apparatus::table::{
+    Causality, Output, OutputArray, Setting, Value, VarType, Variability,
+};
 use crate::error::check;
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
@@ -57,39 +59,39 @@ pub const SETTINGS: &[Setting<LboxConfig>] = &[
         get: |c| Value::Real(c.spacing),
         set: |c, v| set_real(c, v, "particle_spacing", check::positive, |c| &mut c.spacing)),
     setting!("dimension", 12, Integer, Parameter, "",
-        "3: full 3D; 2: vertical mid-plane slice, no bars",
-        get: |c| Value::Integer(c.dimension.count() as i32),
-        set: |c, v| {
-            c.dimension = Dimension::from_count(v.integer("dimension")? as i64)?;
-            Ok(())
-        }),
+    "3: full 3D; 2: vertical mid-plane slice, no bars",
+    get: |c| Value::Integer(c.dimension.count() as i32),
+    set: |c, v| {
+        c.dimension = Dimension::from_count(v.integer("dimension")? as i64)?;
+        Ok(())
+    }),
     setting!("bars", 13, Integer, Parameter, "",
-        "0, 2 (59 mm gaps) or 3 (41 mm gaps) 12 mm bars",
-        get: |c| Value::Integer(c.geometry.bars.count() as i32),
-        set: |c, v| {
-            let bars = BarLayout::from_count(v.integer("bars")? as i64)?;
-            c.geometry =
-                LboxGeometry { bars, bar_clear_gap: bars.standard_clear_gap(), ..c.geometry.clone() };
-            Ok(())
-        }),
+    "0, 2 (59 mm gaps) or 3 (41 mm gaps) 12 mm bars",
+    get: |c| Value::Integer(c.geometry.bars.count() as i32),
+    set: |c, v| {
+        let bars = BarLayout::from_count(v.integer("bars")? as i64)?;
+        c.geometry =
+            LboxGeometry { bars, bar_clear_gap: bars.standard_clear_gap(), ..c.geometry.clone() };
+        Ok(())
+    }),
     setting!("aggregates", 14, Boolean, Parameter, "",
-        "Track coarse aggregates >= 8 mm as discrete particles",
-        get: |c| Value::Boolean(c.aggregates),
-        set: |c, v| {
-            c.aggregates = v.boolean("aggregates")?;
-            Ok(())
-        }),
+    "Track coarse aggregates >= 8 mm as discrete particles",
+    get: |c| Value::Boolean(c.aggregates),
+    set: |c, v| {
+        c.aggregates = v.boolean("aggregates")?;
+        Ok(())
+    }),
     setting!("seed", 15, Integer, Parameter, "",
-        "Seed of the random particle/aggregate placement",
-        get: |c| Value::Integer(c.seed as i32),
-        set: |c, v| {
-            let seed = v.integer("seed")?;
-            if seed < 0 {
-                return Err(Error::InvalidArgument(format!("seed must not be negative, got {seed}")));
-            }
-            c.seed = seed as u64;
-            Ok(())
-        }),
+    "Seed of the random particle/aggregate placement",
+    get: |c| Value::Integer(c.seed as i32),
+    set: |c, v| {
+        let seed = v.integer("seed")?;
+        if seed < 0 {
+            return Err(Error::InvalidArgument(format!("seed must not be negative, got {seed}")));
+        }
+        c.seed = seed as u64;
+        Ok(())
+    }),
     setting!("wall_friction", 16, Real, Parameter, "N.s/m",
         "Kinematic friction coefficient mix/steel c_f",
         get: |c| Value::Real(c.wall_friction),
@@ -151,26 +153,74 @@ pub const OUTPUTS: &[Output<LboxObservation>] = &[
     output!("agg_passed_ge20", 30, Integer, Discrete, "",
         "Aggregates >= 20 mm that passed the bars",
         |o| Value::Integer(o.agg_passed[0] as i32), legacy: "agg_passed_ge_20"),
-    output!("agg_passed_16_20", 31, Integer, Discrete, "",
-        "Aggregates 16-20 mm that passed the bars", |o| Value::Integer(o.agg_passed[1] as i32)),
-    output!("agg_passed_12_16", 32, Integer, Discrete, "",
-        "Aggregates 12-16 mm that passed the bars", |o| Value::Integer(o.agg_passed[2] as i32)),
-    output!("agg_passed_8_12", 33, Integer, Discrete, "",
-        "Aggregates 8-12 mm that passed the bars", |o| Value::Integer(o.agg_passed[3] as i32)),
+    output!(
+        "agg_passed_16_20",
+        31,
+        Integer,
+        Discrete,
+        "",
+        "Aggregates 16-20 mm that passed the bars",
+        |o| Value::Integer(o.agg_passed[1] as i32)
+    ),
+    output!(
+        "agg_passed_12_16",
+        32,
+        Integer,
+        Discrete,
+        "",
+        "Aggregates 12-16 mm that passed the bars",
+        |o| Value::Integer(o.agg_passed[2] as i32)
+    ),
+    output!(
+        "agg_passed_8_12",
+        33,
+        Integer,
+        Discrete,
+        "",
+        "Aggregates 8-12 mm that passed the bars",
+        |o| Value::Integer(o.agg_passed[3] as i32)
+    ),
     output!("agg_section_ge20", 40, Real, Continuous, "",
         "Mean count >= 20 mm cut by sections A-A and B-B",
         |o| Value::Real(o.agg_section[0]), legacy: "agg_section_ge_20"),
-    output!("agg_section_16_20", 41, Real, Continuous, "",
-        "Mean count 16-20 mm cut by sections A-A and B-B", |o| Value::Real(o.agg_section[1])),
-    output!("agg_section_12_16", 42, Real, Continuous, "",
-        "Mean count 12-16 mm cut by sections A-A and B-B", |o| Value::Real(o.agg_section[2])),
-    output!("agg_section_8_12", 43, Real, Continuous, "",
-        "Mean count 8-12 mm cut by sections A-A and B-B", |o| Value::Real(o.agg_section[3])),
+    output!(
+        "agg_section_16_20",
+        41,
+        Real,
+        Continuous,
+        "",
+        "Mean count 16-20 mm cut by sections A-A and B-B",
+        |o| Value::Real(o.agg_section[1])
+    ),
+    output!(
+        "agg_section_12_16",
+        42,
+        Real,
+        Continuous,
+        "",
+        "Mean count 12-16 mm cut by sections A-A and B-B",
+        |o| Value::Real(o.agg_section[2])
+    ),
+    output!(
+        "agg_section_8_12",
+        43,
+        Real,
+        Continuous,
+        "",
+        "Mean count 8-12 mm cut by sections A-A and B-B",
+        |o| Value::Real(o.agg_section[3])
+    ),
     output!("kinetic_energy", 28, Real, Continuous, "J", "Kinetic energy of the fluid",
         |o| Value::Real(o.kinetic_energy), legacy: "kinetic_energy_j"),
-    output!("volume_error", 27, Real, Continuous, "",
+    output!(
+        "volume_error",
+        27,
+        Real,
+        Continuous,
+        "",
         "Relative change of fluid volume since release (health)",
-        |o| Value::Real(o.volume_error)),
+        |o| Value::Real(o.volume_error)
+    ),
 ];
 
 /// FMI 3 array views of the aggregate counts (classes >= 20, 16-20, 12-16, 8-12 mm).

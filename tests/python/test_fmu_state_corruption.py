@@ -2,11 +2,12 @@
 and every corrupted one is refused by fmi2DeSerializeFMUstate / fmi3DeserializeFMUState, with
 the instance unchanged and still usable.
 
-The layout of a serialised state (src/fmi/instance.rs, Instance::serialize): 8-byte magic
-"SCCFMUST", u32 format version, u16-length-prefixed model identity, u16-length-prefixed build
-string, phase u8, terminated u8, start f64, stop f64 (NaN: none), model length u64, the model's
-bytes (u32 model state version, model time f64, inputs-changed flag u8, ...), then a CRC-32
-(zlib.crc32, little-endian u32) of everything before it. All little-endian.
+The layout of a serialised state (src/persist.rs and Instance::serialize in src/fmi/instance.rs,
+postcard encoding): 8-byte magic "SCCSTATE", the kind "fmu-state" and the format version (a
+varint-length-prefixed string and a varint), then the envelope: model identity and build string
+(varint-length-prefixed), phase u8, terminated u8, start f64, stop f64 (NaN: none), the model's
+bytes behind a varint length (model time f64, inputs-changed flag u8, ...), then a CRC-32
+(zlib.crc32, little-endian u32) of everything before it. Floats are little-endian.
 """
 import collections
 import json
@@ -63,29 +64,53 @@ def serialized(s):
     return blob
 
 
+def varint(blob, at):
+    """The postcard varint at `at`: (value, length in bytes)."""
+    value, n = 0, 0
+    while blob[at + n] & 0x80:
+        value |= (blob[at + n] & 0x7F) << (7 * n)
+        n += 1
+    return value | (blob[at + n] << (7 * n)), n + 1
+
+
+def encode_varint(value):
+    out = bytearray()
+    while value >= 0x80:
+        out.append((value & 0x7F) | 0x80)
+        value >>= 7
+    out.append(value)
+    return bytes(out)
+
+
 class Layout:
     """Offsets of the fields of one serialised state."""
 
     def __init__(self, blob):
-        assert blob[:8] == b"SCCFMUST"
-        self.version = 8
-        self.identity = 12
-        n = struct.unpack_from("<H", blob, 12)[0]
-        self.build = 14 + n
-        m = struct.unpack_from("<H", blob, self.build)[0]
-        self.phase = self.build + 2 + m
+        assert blob[:8] == b"SCCSTATE"
+        kind_len = blob[8]
+        assert blob[9:9 + kind_len] == b"fmu-state"
+        self.version = 9 + kind_len
+        self.identity = self.version + varint(blob, self.version)[1]
+        self.build = self.identity + 1 + blob[self.identity]
+        self.phase = self.build + 1 + blob[self.build]
         self.terminated = self.phase + 1
         self.start = self.phase + 2
         self.stop = self.start + 8
         self.model_len = self.stop + 8
-        self.model = self.model_len + 8
-        length = struct.unpack_from("<Q", blob, self.model_len)[0]
+        length, n = varint(blob, self.model_len)
+        self.model = self.model_len + n
         self.crc = self.model + length
         assert self.crc + 4 == len(blob), "the model bytes run to the checksum"
         assert zlib.crc32(blob[:-4]) == struct.unpack_from("<I", blob, self.crc)[0]
-        self.model_version = self.model
-        self.time = self.model + 4
-        self.inputs_changed = self.model + 12
+        self.time = self.model
+        self.inputs_changed = self.model + 8
+
+
+def with_model_length(blob, at, length):
+    """`blob` with the model's length field replaced by `length` (re-encoded), resealed."""
+    _, n = varint(blob, at.model_len)
+    body = blob[:at.model_len] + encode_varint(length) + blob[at.model_len + n:-4]
+    return body + struct.pack("<I", zlib.crc32(body))
 
 
 def patched(blob, offset, fmt, value):
@@ -159,17 +184,20 @@ def corruptions(blob):
         ("terminated 7", at.terminated, "<B", 7),
         ("start time NaN", at.start, "<d", float("nan")),
         ("start time inf", at.start, "<d", float("inf")),
-        ("format version 3", at.version, "<I", 3),
-        ("model state version 9", at.model_version, "<I", 9),
+        ("format version 2 (the hand-written layout)", at.version, "<B", 2),
+        ("kind fmu-stata", 9, "<9s", b"fmu-stata"),
         ("inputs-changed flag 5", at.inputs_changed, "<B", 5),
-        ("model length + 1", at.model_len, "<Q", at.crc - at.model + 1),
-        ("model length - 1", at.model_len, "<Q", at.crc - at.model - 1),
-        ("model length 2**63", at.model_len, "<Q", 2**63),
-        ("model length 2**64 - 1", at.model_len, "<Q", 2**64 - 1),
-        ("identity SccLBoy", at.identity + 2, "<7s", b"SccLBoy"),
-        ("another build", at.build + 2, "<12s", b"libscc 9.9.9"),
+        ("identity lbux", at.identity + 1, "<4s", b"lbux"),
+        ("another build", at.build + 1, "<12s", b"libscc 9.9.9"),
     ]:
         yield "patched", what, patched(blob, offset, fmt, value)
+    for what, length in [
+        ("model length + 1", at.crc - at.model + 1),
+        ("model length - 1", at.crc - at.model - 1),
+        ("model length 2**63", 2**63),
+        ("model length 2**64 - 1", 2**64 - 1),
+    ]:
+        yield "patched", what, with_model_length(blob, at, length)
 
 
 @pytest.mark.parametrize("path", [FMU2, FMU3], ids=["fmi2", "fmi3"])

@@ -632,11 +632,13 @@ class FmuMachine(RuleBasedStateMachine):
         if not saved:
             return
         m = saved.meta
-        assert blob[:8] == b"SCCFMUST" and blob[8:12] == struct.pack("<I", 2)
-        n = struct.unpack_from("<H", blob, 12)[0]
-        assert blob[14:14 + n] == b"SccLBox"
-        o = 14 + n
-        o += 2 + struct.unpack_from("<H", blob, o)[0]
+        # src/persist.rs: "SCCSTATE", kind and format version, then the envelope (strings
+        # behind one-byte lengths here, all shorter than 128 bytes).
+        assert blob[:8] == b"SCCSTATE" and blob[8:18] == b"\x09fmu-state" and blob[18] == 3
+        n = blob[19]
+        assert blob[20:20 + n] == b"lbox"
+        o = 20 + n
+        o += 1 + blob[o]
         assert blob[o] == PHASE_CODE[m["phase"]] and blob[o + 1] == int(m["terminated"])
         start, stop = struct.unpack_from("<dd", blob, o + 2)
         assert bits(start) == bits(m["start"])
@@ -680,7 +682,7 @@ class FmuMachine(RuleBasedStateMachine):
         elif source == "empty":
             blob = b""
         elif source == "garbage":
-            blob = b"SCCFMUST\x02\x00\x00\x00" + bytes(range(where % 64))
+            blob = b"SCCSTATE\x09fmu-state\x03" + bytes(range(where % 64))
         if into == "new":
             value, ptr = None, ctypes.c_void_p()
         else:

@@ -4,6 +4,7 @@
 //!
 //! ```text
 //! scc-fmu --xml modelDescription/fmi2.xml --binary target/release/libscc.so --out fmu/SccLBox.fmu
+//! scc-fmu --describe modelDescription     # rewrite fmi2.xml and fmi3.xml from the tables
 //! ```
 //! The FMI version (and so the platform folder: `linux64` for FMI 2, `x86_64-linux` for FMI 3)
 //! is read from the XML. Sources are not included: the binary is built from Rust, which an
@@ -25,14 +26,31 @@ use zip::write::SimpleFileOptions;
 )]
 struct Args {
     /// The modelDescription.xml source (modelDescription/fmi2.xml or fmi3.xml).
-    #[arg(long)]
-    xml: PathBuf,
+    #[arg(long, required_unless_present = "describe")]
+    xml: Option<PathBuf>,
     /// The built shared library (target/release/libscc.so).
-    #[arg(long)]
-    binary: PathBuf,
+    #[arg(long, required_unless_present = "describe")]
+    binary: Option<PathBuf>,
     /// Output archive (fmu/SccLBox.fmu or fmu/SccLBox-fmi3.fmu).
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required_unless_present = "describe")]
+    out: Option<PathBuf>,
+    /// Instead of packing, write fmi2.xml and fmi3.xml of the served model into this folder
+    /// from the apparatus's tables (review the diff, then commit them).
+    #[arg(long, conflicts_with_all = ["xml", "binary", "out"])]
+    describe: Option<PathBuf>,
+}
+
+fn describe(dir: &std::path::Path) -> Result<(), String> {
+    use scc::fmi::xml::{FmiVersion, model_description};
+    for model in served::SERVED {
+        for (version, file) in [(FmiVersion::Two, "fmi2.xml"), (FmiVersion::Three, "fmi3.xml")] {
+            let path = dir.join(file);
+            std::fs::write(&path, model_description(model, version))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            println!("wrote {} ({})", path.display(), model.identifier);
+        }
+    }
+    Ok(())
 }
 
 fn documentation(desc: &description::ModelDescription) -> String {
@@ -60,9 +78,16 @@ fn documentation(desc: &description::ModelDescription) -> String {
 }
 
 fn pack(args: &Args) -> Result<(), String> {
+    if let Some(dir) = &args.describe {
+        return describe(dir);
+    }
+    let (Some(xml_path), Some(binary_path), Some(out)) = (&args.xml, &args.binary, &args.out)
+    else {
+        return Err("--xml, --binary and --out are required to pack".into());
+    };
     let xml =
-        std::fs::read_to_string(&args.xml).map_err(|e| format!("{}: {e}", args.xml.display()))?;
-    let desc = description::parse(&xml).map_err(|e| format!("{}: {e}", args.xml.display()))?;
+        std::fs::read_to_string(xml_path).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let desc = description::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
     let factory = served::find(&desc.token)
         .ok_or_else(|| format!("the library serves no model with token {}", desc.token))?;
     let model = factory();
@@ -78,7 +103,7 @@ fn pack(args: &Args) -> Result<(), String> {
     if !problems.is_empty() {
         return Err(format!(
             "{} disagrees with the binary:\n  {}",
-            args.xml.display(),
+            xml_path.display(),
             problems.join("\n  ")
         ));
     }
@@ -88,12 +113,11 @@ fn pack(args: &Args) -> Result<(), String> {
         v => return Err(format!("unsupported fmiVersion {v}")),
     };
     let binary =
-        std::fs::read(&args.binary).map_err(|e| format!("{}: {e}", args.binary.display()))?;
-    if let Some(dir) = args.out.parent() {
+        std::fs::read(binary_path).map_err(|e| format!("{}: {e}", binary_path.display()))?;
+    if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let file =
-        std::fs::File::create(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let docs = documentation(&desc);
@@ -113,7 +137,7 @@ fn pack(args: &Args) -> Result<(), String> {
     zip.finish().map_err(|e| e.to_string())?;
     println!(
         "wrote {} (FMI {}, {} variables)",
-        args.out.display(),
+        out.display(),
         desc.fmi_version,
         desc.variables.len()
     );

@@ -8,16 +8,16 @@ use std::time::{Duration, Instant};
 use clap::{Args, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use scc::apparatus::table::{self, CsvNames};
+use scc::apparatus::{Apparatus, Dimension};
 use scc::lbox::config::{LboxConfig, LboxObservation};
 use scc::lbox::gate::LiftProfile;
 use scc::lbox::geometry::{BarLayout, LboxGeometry};
 use scc::lbox::mixes::{CMix, YieldSource, c_mix, c_mixes};
 use scc::lbox::plots::{ProfileMarks, profile_svg, validation_svg};
-use scc::apparatus::table::{self, CsvNames};
-use scc::apparatus::{Apparatus, Dimension};
-use scc::lbox::{Lbox, LboxApparatus};
 use scc::lbox::validation::{self, AggregateClassReport, MixRun};
 use scc::lbox::vtk;
+use scc::lbox::{Lbox, LboxApparatus};
 
 use crate::output::{CliResult, parse_quantity, print_json};
 
@@ -386,10 +386,16 @@ fn observations_csv(series: &[LboxObservation], names: CsvNamesArg) -> String {
     text
 }
 
-/// The observation as JSON, keyed by the output table's names (and the names before it, for
-/// one release).
+/// The observation as JSON, keyed by the output table's names. The keys it had before the
+/// table (`h1`, `stopped`, `agg_passed: [..]`, ...) stay beside them for one release
+/// (deprecated, docs/CHANGELOG.md).
 fn observation_json(o: &LboxObservation) -> serde_json::Value {
-    table::json_object(LboxApparatus::outputs(), o)
+    let mut map = match serde_json::to_value(o) {
+        Ok(serde_json::Value::Object(legacy)) => legacy,
+        _ => serde_json::Map::new(),
+    };
+    map.extend(table::json_object(LboxApparatus::outputs(), o));
+    serde_json::Value::Object(map)
 }
 
 #[derive(Serialize)]
