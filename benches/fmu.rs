@@ -6,7 +6,7 @@ use std::ffi::CString;
 use std::time::Instant;
 
 use scc::fmi::fmi2::*;
-use scc::fmi::served::LBOX_TOKEN;
+use scc::fmi::served::lbox_token;
 use scc::lbox::config::LboxConfig;
 use scc::lbox::simulation::Lbox;
 
@@ -41,7 +41,7 @@ fn direct() -> (f64, f64) {
 
 fn through_fmi() -> (f64, f64) {
     let start = Instant::now();
-    let token = CString::new(LBOX_TOKEN).unwrap();
+    let token = CString::new(lbox_token()).unwrap();
     // SAFETY: valid strings; NULL callbacks are allowed.
     let c = unsafe {
         fmi2Instantiate(

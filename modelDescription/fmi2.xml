@@ -2,7 +2,7 @@
 <!-- The FMI 2.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
      `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
      A test fails when this file differs from what the tables give. -->
-<fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{5c1b3a52-7e0f-4a4e-9d2b-3f6c0a8e1d47}"
+<fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{7d6d0534-087a-4349-a488-8162e254cfb3}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SccLBox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true"

@@ -5,7 +5,7 @@
      Units are given through declared types (TypeDefinitions), which the standard makes
      equivalent to a unit attribute: the `fmi` crate 0.8.0 (fmi-schema 0.8.0) refuses a unit
      attribute on a Float64 variable (docs/FMU.md, "A second importer"). -->
-<fmiModelDescription fmiVersion="3.0" modelName="SccLBox" instantiationToken="{5c1b3a52-7e0f-4a4e-9d2b-3f6c0a8e1d47}"
+<fmiModelDescription fmiVersion="3.0" modelName="SccLBox" instantiationToken="{7d6d0534-087a-4349-a488-8162e254cfb3}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="SccLBox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true"

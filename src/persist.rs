@@ -87,7 +87,7 @@ mod tests {
             assert!(e.contains(why), "{e} should say {why}");
         };
         refused(&bytes, "probe", 2, "format version 3");
-        refused(&bytes, "other", 3, "holds a 'probe' state");
+        refused(&bytes, "other", 3, "hold a 'probe' state");
         refused(&bytes[..bytes.len() - 1], "probe", 3, "checksum");
         refused(b"nonsense", "probe", 3, "not a libscc state");
         for i in 0..bytes.len() {

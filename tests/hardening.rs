@@ -13,7 +13,7 @@ use scc::ffi::scc_last_error;
 use scc::fmi::fmi2::*;
 
 type Fmi2Component = *mut std::ffi::c_void;
-use scc::fmi::served::LBOX_TOKEN;
+use scc::fmi::served::lbox_token;
 use scc::lbox::config::LboxConfig;
 use scc::lbox::simulation::{Lbox, RunControl};
 
@@ -73,7 +73,7 @@ fn bits(o: &SccLboxObservation) -> Vec<u64> {
 
 /// An FMI 2 instance of the L-box FMU, coarse and quick, not yet initialised.
 fn fmu() -> Fmi2Component {
-    let token = CString::new(LBOX_TOKEN).unwrap();
+    let token = CString::new(lbox_token()).unwrap();
     // SAFETY: valid strings; NULL callbacks are allowed (messages go to stderr).
     let c = unsafe { fmi2Instantiate(c"h".as_ptr(), 1, token.as_ptr(), null(), null(), 0, 0) };
     assert!(!c.is_null());
@@ -548,7 +548,7 @@ unsafe extern "C" fn ask_early_return(
 #[test]
 fn fmi3_early_return_requested_by_the_importer_ends_a_long_step_with_nothing_committed() {
     use scc::fmi::fmi3::*;
-    let token = CString::new(LBOX_TOKEN).unwrap();
+    let token = CString::new(lbox_token()).unwrap();
     // SAFETY: valid strings and callback; early return allowed.
     let c = unsafe {
         fmi3InstantiateCoSimulation(
@@ -592,7 +592,7 @@ fn fmi3_early_return_requested_by_the_importer_ends_a_long_step_with_nothing_com
 /// 2D slice were each accepted when set, and the pair refused only at initialisation.
 #[test]
 fn aggregates_in_the_2d_slice_are_refused_when_set_not_at_initialisation() {
-    let token = CString::new(LBOX_TOKEN).unwrap();
+    let token = CString::new(lbox_token()).unwrap();
     // SAFETY: valid strings; NULL callbacks.
     let c = unsafe { fmi2Instantiate(c"h".as_ptr(), 1, token.as_ptr(), null(), null(), 0, 0) };
     let on = 1;

@@ -105,16 +105,80 @@ pub trait Apparatus: Clone + Send + Sized + 'static {
     ) -> Result<()>;
 }
 
-/// An apparatus the library serves, by name (the CLI's and the FMI layer's registry).
+/// One row of an apparatus's tables, as a person or a script reads it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TableRow {
+    /// Name.
+    pub name: &'static str,
+    /// FMU value reference.
+    pub id: u32,
+    /// "parameter", "input", "output" or "independent".
+    pub causality: &'static str,
+    /// "real", "integer" or "boolean".
+    pub kind: &'static str,
+    /// Unit ("" for none).
+    pub unit: &'static str,
+    /// One line for a person.
+    pub description: &'static str,
+    /// The default of a setting.
+    pub default: Option<String>,
+}
+
+fn causality_name(c: table::Causality) -> &'static str {
+    match c {
+        table::Causality::Independent => "independent",
+        table::Causality::Parameter => "parameter",
+        table::Causality::Input => "input",
+        table::Causality::Output => "output",
+    }
+}
+
+fn kind_name(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "real",
+        VarType::Integer => "integer",
+        VarType::Boolean => "boolean",
+    }
+}
+
+/// The settings of `A` with their defaults, then its outputs.
+pub fn table_rows<A: Apparatus>() -> Vec<TableRow> {
+    let defaults = A::Config::default();
+    let settings = A::settings().iter().map(|s| TableRow {
+        name: s.name,
+        id: s.id,
+        causality: causality_name(s.causality),
+        kind: kind_name(s.var_type),
+        unit: s.unit,
+        description: s.description,
+        default: Some(table::Value::csv((s.get)(&defaults))),
+    });
+    let outputs = A::outputs().iter().map(|o| TableRow {
+        name: o.name,
+        id: o.id,
+        causality: causality_name(o.causality),
+        kind: kind_name(o.var_type),
+        unit: o.unit,
+        description: o.description,
+        default: None,
+    });
+    settings.chain(outputs).collect()
+}
+
+/// An apparatus the library serves, by name (the CLI's `scc apparatus` lists them; the FMI
+/// layer's registry is `fmi::served`).
 pub struct Registered {
     /// Name ([`Apparatus::NAME`]).
     pub name: &'static str,
     /// One line for a person.
     pub description: &'static str,
+    /// Its settings and outputs ([`table_rows`]).
+    pub table: fn() -> Vec<TableRow>,
 }
 
 /// Every apparatus served. Adding one is one line here.
 pub const REGISTRY: &[Registered] = &[Registered {
     name: crate::lbox::LboxApparatus::NAME,
     description: "L-box test of EN 12350-10 / EFNARC (thesis Ch. 7)",
+    table: table_rows::<crate::lbox::LboxApparatus>,
 }];

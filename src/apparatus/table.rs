@@ -146,8 +146,8 @@ pub struct Setting<C> {
     pub description: &'static str,
     /// Reads it from a configuration.
     pub get: fn(&C) -> Value,
-    /// Writes it, checking what the value alone allows (its type, its sign); the whole
-    /// configuration is validated after.
+    /// Writes it, checking only that the value is of its type and converts (an integer seed
+    /// is not negative); the range is checked once, by the apparatus's `validate`, after.
     pub set: fn(&mut C, Value) -> Result<()>,
 }
 

@@ -819,8 +819,13 @@ mod tests {
         assert_eq!(x(&a), x(&b));
         assert!(b.deserialize(&bytes[..bytes.len() - 1]).is_err());
         assert!(b.deserialize(b"garbage").is_err());
-        let mut wrong_version = bytes.clone();
-        wrong_version[8] = 9;
+        // The format version (after "SCCSTATE" and the kind "fmu-state") set to 2, the
+        // hand-written layout, and the checksum recomputed: refused by its version.
+        let mut wrong_version = bytes[..bytes.len() - 4].to_vec();
+        assert_eq!((wrong_version[8], wrong_version[18]), (9, STATE_FORMAT_VERSION as u8));
+        wrong_version[18] = 2;
+        let crc = crc32fast::hash(&wrong_version);
+        wrong_version.extend_from_slice(&crc.to_le_bytes());
         assert!(b.deserialize(&wrong_version).is_err());
     }
 

@@ -8,20 +8,16 @@
 use super::apparatus_model::ApparatusFmu;
 use super::model::CoSimModel;
 use crate::lbox::LboxApparatus;
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
 
 /// `modelIdentifier` of the L-box FMU (fmu.md).
 pub const MODEL_IDENTIFIER: &str = "SccLBox";
-
-/// Instantiation token (FMI 2 GUID) of the L-box FMU, as in modelDescription/fmi2.xml and
-/// fmi3.xml. Change it whenever the variables change, so stale archives are refused.
-pub const LBOX_TOKEN: &str = "{5c1b3a52-7e0f-4a4e-9d2b-3f6c0a8e1d47}";
 
 /// A model the library can instantiate, and what its modelDescription says of it.
 pub struct ServedModel {
     /// `modelIdentifier` (and `modelName`): the archive's and the binary's name.
     pub identifier: &'static str,
-    /// Instantiation token / GUID, with braces, as in modelDescription.xml.
-    pub token: &'static str,
     /// The apparatus served ([`crate::apparatus::Apparatus::NAME`]).
     pub apparatus: &'static str,
     /// The model description's `description`.
@@ -35,7 +31,6 @@ pub struct ServedModel {
 /// Every model served.
 pub const SERVED: &[ServedModel] = &[ServedModel {
     identifier: MODEL_IDENTIFIER,
-    token: LBOX_TOKEN,
     apparatus: "lbox",
     description: "SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), \
                   with the gate lifted over a finite time",
@@ -47,9 +42,55 @@ pub const SERVED: &[ServedModel] = &[ServedModel {
 #[cfg(test)]
 pub const TEST_TOKEN: &str = "{00000000-0000-4000-8000-00000000dec0}";
 
+impl ServedModel {
+    /// Instantiation token (FMI 2 GUID), with braces, as in modelDescription.xml: a digest of
+    /// the model's identifier and variable table (names, value references, types,
+    /// causalities, units), so it changes by itself whenever the variables do and an archive
+    /// whose XML predates the binary is refused at instantiation.
+    pub fn token(&self) -> &'static str {
+        static TOKENS: OnceLock<Mutex<HashMap<&'static str, &'static str>>> = OnceLock::new();
+        let mut all =
+            TOKENS.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+        all.entry(self.identifier).or_insert_with(|| {
+            let mut table = format!("{}|{}", self.identifier, self.apparatus);
+            let model = (self.factory)();
+            for v in model.variables() {
+                table += &format!(
+                    "|{}:{}:{:?}:{:?}:{:?}:{}",
+                    v.name, v.vr, v.var_type, v.causality, v.variability, v.unit
+                );
+            }
+            for a in model.arrays() {
+                table += &format!("|{}:{}:{:?}", a.name, a.vr, a.elements);
+            }
+            // 128 bits from four CRC-32s of differently seeded hashers, laid out as a version-4
+            // UUID (the version and variant nibbles forced).
+            let word = |seed: u32| {
+                let mut h = crc32fast::Hasher::new_with_initial(seed);
+                h.update(table.as_bytes());
+                h.finalize()
+            };
+            let [a, b, c, d] = [word(1), word(2), word(3), word(4)];
+            let token = format!(
+                "{{{a:08x}-{:04x}-4{:03x}-{:04x}-{:04x}{d:08x}}}",
+                b >> 16,
+                b & 0xfff,
+                (c >> 16) & 0x3fff | 0x8000,
+                c & 0xffff
+            );
+            Box::leak(token.into_boxed_str())
+        })
+    }
+}
+
 /// The served model with `token`, if the library serves it.
 pub fn model(token: &str) -> Option<&'static ServedModel> {
-    SERVED.iter().find(|m| m.token == token)
+    SERVED.iter().find(|m| m.token() == token)
+}
+
+/// Instantiation token of the L-box FMU ([`ServedModel::token`]).
+pub fn lbox_token() -> &'static str {
+    SERVED[0].token()
 }
 
 /// The factory for `token`, if the library serves it.

@@ -64,14 +64,20 @@ fn start(value: Value) -> String {
 /// without a definition here, which the tests of every served model catch.
 pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
     let fresh = (model.factory)();
-    let variables = fresh.variables();
-    let mut units: Vec<&str> = Vec::new();
-    for v in variables.iter().filter(|v| !v.unit.is_empty()) {
-        if !units.contains(&v.unit) {
-            units.push(v.unit);
-        }
-    }
     let fmi3 = version == FmiVersion::Three;
+    let mut x = header(model, fmi3);
+    x.push_str(&units_and_categories(fresh.variables(), fmi3));
+    let (t0, t1, h) = model.default_experiment;
+    let _ =
+        writeln!(x, r#"  <DefaultExperiment startTime="{t0}" stopTime="{t1}" stepSize="{h}"/>"#);
+    x.push_str(&model_variables(fresh.as_ref(), fmi3));
+    x.push_str(&model_structure(fresh.as_ref(), fmi3));
+    x.push_str("</fmiModelDescription>\n");
+    x
+}
+
+/// The XML declaration, the comment, the root element's attributes and the capabilities.
+fn header(model: &ServedModel, fmi3: bool) -> String {
     let mut x = String::new();
     let id = model.identifier;
     let (what, token_attr) = if fmi3 { ("3.0", "instantiationToken") } else { ("2.0", "guid") };
@@ -93,7 +99,7 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
     let _ = writeln!(
         x,
         r#"<fmiModelDescription fmiVersion="{what}" modelName="{id}" {token_attr}="{}""#,
-        model.token
+        model.token()
     );
     let _ = writeln!(x, r#"  description="{}""#, escape(model.description));
     let _ = write!(
@@ -118,7 +124,19 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
     canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
         );
     }
-    x.push_str("  <UnitDefinitions>\n");
+    x
+}
+
+/// Unit definitions (each unit the variables use, in order of first use), FMI 3's declared
+/// types for them, and the log categories.
+fn units_and_categories(variables: &[Variable], fmi3: bool) -> String {
+    let mut units: Vec<&str> = Vec::new();
+    for v in variables.iter().filter(|v| !v.unit.is_empty()) {
+        if !units.contains(&v.unit) {
+            units.push(v.unit);
+        }
+    }
+    let mut x = String::from("  <UnitDefinitions>\n");
     for u in &units {
         let _ = writeln!(x, r#"    <Unit name="{u}"><BaseUnit {}/></Unit>"#, unit(u).1);
     }
@@ -136,21 +154,24 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
             writeln!(x, r#"    <Category name="{name}" description="{}"/>"#, escape(description));
     }
     x.push_str("  </LogCategories>\n");
-    let (t0, t1, h) = model.default_experiment;
-    let _ =
-        writeln!(x, r#"  <DefaultExperiment startTime="{t0}" stopTime="{t1}" stepSize="{h}"/>"#);
-    x.push_str("  <ModelVariables>\n");
+    x
+}
+
+/// The variables by value reference, with the start values of a fresh model; FMI 3 adds the
+/// arrays.
+fn model_variables(model: &dyn CoSimModel, fmi3: bool) -> String {
+    let variables = model.variables();
+    let mut x = String::from("  <ModelVariables>\n");
     for (index, v) in variables.iter().enumerate() {
         if fmi3 {
-            x.push_str(&variable_fmi3(v, fresh.as_ref()));
+            x.push_str(&variable_fmi3(v, model));
         } else {
             let _ = writeln!(x, "    <!-- index {} -->", index + 1);
-            x.push_str(&variable_fmi2(v, fresh.as_ref()));
+            x.push_str(&variable_fmi2(v, model));
         }
     }
-    let arrays = fresh.arrays();
     if fmi3 {
-        for a in arrays {
+        for a in model.arrays() {
             let first = variables.iter().find(|v| v.vr == a.elements[0]).expect("array element");
             let _ = writeln!(
                 x,
@@ -164,14 +185,21 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
             );
         }
     }
-    x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<(usize, u32)> = variables
+    x.push_str("  </ModelVariables>\n");
+    x
+}
+
+/// Outputs and initial unknowns: FMI 2 by index, FMI 3 by value reference (arrays too).
+fn model_structure(model: &dyn CoSimModel, fmi3: bool) -> String {
+    let outputs: Vec<(usize, u32)> = model
+        .variables()
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| (i + 1, v.vr))
-        .chain(if fmi3 { arrays.iter().map(|a| (0, a.vr)).collect() } else { Vec::new() })
+        .chain(if fmi3 { model.arrays().iter().map(|a| (0, a.vr)).collect() } else { Vec::new() })
         .collect();
+    let mut x = String::from("  <ModelStructure>\n");
     if fmi3 {
         for kind in ["Output", "InitialUnknown"] {
             for (_, vr) in &outputs {
@@ -187,7 +215,7 @@ pub fn model_description(model: &ServedModel, version: FmiVersion) -> String {
             let _ = writeln!(x, "    </{kind}>");
         }
     }
-    x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    x.push_str("  </ModelStructure>\n");
     x
 }
 
@@ -272,7 +300,7 @@ mod tests {
                 let fresh = (model.factory)();
                 let problems = description::check(
                     &desc,
-                    model.token,
+                    model.token(),
                     model.identifier,
                     fresh.variables(),
                     fresh.arrays(),

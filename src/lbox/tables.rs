@@ -7,7 +7,6 @@ use crate::apparatus::Dimension;
 use crate::apparatus::table::{
     Causality, Output, OutputArray, Setting, Value, VarType, Variability,
 };
-use crate::error::check;
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
 use crate::{Error, Result};
@@ -28,14 +27,10 @@ macro_rules! setting {
     };
 }
 
-fn set_real(
-    c: &mut LboxConfig,
-    v: Value,
-    name: &str,
-    rule: fn(&str, f64) -> Result<f64>,
-    field: fn(&mut LboxConfig) -> &mut f64,
-) -> Result<()> {
-    *field(c) = rule(name, v.real(name)?)?;
+/// Writes a real setting: only its type is the setter's to check; its range is
+/// [`LboxConfig::validate`]'s, which every interface calls after setting.
+fn real(v: Value, name: &str, field: &mut f64) -> Result<()> {
+    *field = v.real(name)?;
     Ok(())
 }
 
@@ -44,20 +39,20 @@ pub const SETTINGS: &[Setting<LboxConfig>] = &[
     setting!("gate_lift_time", 1, Real, Input, "s",
         "Time the gate takes to rise fully (0 = instantaneous)",
         get: |c| Value::Real(c.gate_lift_time),
-        set: |c, v| set_real(c, v, "gate_lift_time", check::non_negative, |c| &mut c.gate_lift_time)),
+        set: |c, v| real(v, "gate_lift_time", &mut c.gate_lift_time)),
     setting!("yield_stress", 2, Real, Input, "Pa", "Bingham yield stress tau_y",
         get: |c| Value::Real(c.yield_stress),
-        set: |c, v| set_real(c, v, "yield_stress", check::non_negative, |c| &mut c.yield_stress)),
+        set: |c, v| real(v, "yield_stress", &mut c.yield_stress)),
     setting!("plastic_viscosity", 3, Real, Input, "Pa.s", "Bingham plastic viscosity eta",
         get: |c| Value::Real(c.plastic_viscosity),
-        set: |c, v| set_real(c, v, "plastic_viscosity", check::positive, |c| &mut c.plastic_viscosity)),
+        set: |c, v| real(v, "plastic_viscosity", &mut c.plastic_viscosity)),
     setting!("density", 10, Real, Parameter, "kg/m3", "Mix density",
         get: |c| Value::Real(c.density),
-        set: |c, v| set_real(c, v, "density", check::positive, |c| &mut c.density)),
+        set: |c, v| real(v, "density", &mut c.density)),
     setting!("particle_spacing", 11, Real, Parameter, "m",
         "SPH initial spacing r0: the accuracy/speed knob",
         get: |c| Value::Real(c.spacing),
-        set: |c, v| set_real(c, v, "particle_spacing", check::positive, |c| &mut c.spacing)),
+        set: |c, v| real(v, "particle_spacing", &mut c.spacing)),
     setting!("dimension", 12, Integer, Parameter, "",
     "3: full 3D; 2: vertical mid-plane slice, no bars",
     get: |c| Value::Integer(c.dimension.count() as i32),
@@ -95,10 +90,10 @@ pub const SETTINGS: &[Setting<LboxConfig>] = &[
     setting!("wall_friction", 16, Real, Parameter, "N.s/m",
         "Kinematic friction coefficient mix/steel c_f",
         get: |c| Value::Real(c.wall_friction),
-        set: |c, v| set_real(c, v, "wall_friction", check::non_negative, |c| &mut c.wall_friction)),
+        set: |c, v| real(v, "wall_friction", &mut c.wall_friction)),
     setting!("regularisation", 17, Real, Parameter, "s", "Papanastasiou exponent m of Eq. 3.5",
         get: |c| Value::Real(c.regularisation),
-        set: |c, v| set_real(c, v, "regularisation", check::positive, |c| &mut c.regularisation)),
+        set: |c, v| real(v, "regularisation", &mut c.regularisation)),
 ];
 
 macro_rules! output {

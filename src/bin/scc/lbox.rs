@@ -443,6 +443,32 @@ fn seconds(t: f64) -> String {
     if t >= 0.0 { format!("{t:.3} s") } else { "not reached".into() }
 }
 
+/// The final free-surface profile with H1, H2 and its window marked (and the measured H2/H1
+/// of a named mix), as SVG.
+fn write_profile_svg(lbox: &Lbox, mix: Option<&CMix>, path: &Path) -> CliResult {
+    let o = lbox.observe();
+    let g = &lbox.config().geometry;
+    let marks = ProfileMarks {
+        h1: o.h1,
+        h2: o.h2,
+        h2_window: lbox.h2_window(),
+        channel_length: g.channel_length,
+        hopper_length: g.hopper_length,
+        h2_h1_measured: mix.map(|m| m.h2_h1_measured),
+    };
+    let title = format!(
+        "{}: free surface at t = {:.2} s (tau_y {:.0} Pa, eta {:.1} Pa s)",
+        mix.map_or("L-box", |m| m.name.as_str()),
+        o.time,
+        lbox.config().yield_stress,
+        lbox.config().plastic_viscosity
+    );
+    // Windows of two spacings: one particle cell per window would show the lattice, not the surface.
+    let profile = lbox.surface_profile((2.0 * lbox.spacing()).max(0.02));
+    write_file(path, &profile_svg(&title, &profile, &marks)?, "--svg")?;
+    Ok(())
+}
+
 fn run_one(args: RunArgs, json: bool) -> CliResult {
     let mix = args.mix.as_deref().map(find_mix).transpose()?;
     let mut config = args.scene.config(args.spacing, args.bars)?;
@@ -511,26 +537,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
     }
     let o = lbox.observe().clone();
     if let Some(path) = &args.svg {
-        let settings_window = lbox.h2_window();
-        let g = &lbox.config().geometry;
-        let marks = ProfileMarks {
-            h1: o.h1,
-            h2: o.h2,
-            h2_window: settings_window,
-            channel_length: g.channel_length,
-            hopper_length: g.hopper_length,
-            h2_h1_measured: mix.as_ref().map(|m| m.h2_h1_measured),
-        };
-        let title = format!(
-            "{}: free surface at t = {:.2} s (tau_y {:.0} Pa, eta {:.1} Pa s)",
-            mix.as_ref().map_or("L-box", |m| m.name.as_str()),
-            o.time,
-            lbox.config().yield_stress,
-            lbox.config().plastic_viscosity
-        );
-        // Windows of two spacings: one particle cell per window would show the lattice, not the surface.
-        let profile = lbox.surface_profile((2.0 * lbox.spacing()).max(0.02));
-        write_file(path, &profile_svg(&title, &profile, &marks)?, "--svg")?;
+        write_profile_svg(&lbox, mix.as_ref(), path)?;
     }
     let aggregates = if args.aggregates {
         mix.as_ref().and_then(|m| validation::aggregate_report(&lbox, &m.name).ok())

@@ -31,6 +31,55 @@ enum Command {
     /// L-box flow simulation, validation against the laboratory, aggregates (thesis Ch. 7).
     #[command(subcommand)]
     Lbox(lbox::LboxCommand),
+    /// The test apparatus served, each with its settings (defaults) and outputs: the names
+    /// the FMU, the CSV and JSON columns and the C structs use.
+    Apparatus {
+        /// Only this apparatus (e.g. lbox).
+        name: Option<String>,
+    },
+}
+
+fn apparatus(name: Option<String>, json: bool) -> output::CliResult {
+    let chosen: Vec<_> = scc::apparatus::REGISTRY
+        .iter()
+        .filter(|a| name.as_deref().is_none_or(|n| n == a.name))
+        .collect();
+    if chosen.is_empty() {
+        let known: Vec<&str> = scc::apparatus::REGISTRY.iter().map(|a| a.name).collect();
+        return Err(format!(
+            "no apparatus {:?}; served: {}",
+            name.unwrap_or_default(),
+            known.join(", ")
+        )
+        .into());
+    }
+    if json {
+        let list: Vec<_> = chosen
+            .iter()
+            .map(|a| serde_json::json!({"name": a.name, "description": a.description, "table": (a.table)()}))
+            .collect();
+        return output::print_json(&list);
+    }
+    for a in chosen {
+        println!("{}: {}", a.name, a.description);
+        println!(
+            "  {:<18} {:>4} {:<12} {:<8} {:<7} {:<8} description",
+            "name", "id", "causality", "type", "unit", "default"
+        );
+        for r in (a.table)() {
+            println!(
+                "  {:<18} {:>4} {:<12} {:<8} {:<7} {:<8} {}",
+                r.name,
+                r.id,
+                r.causality,
+                r.kind,
+                r.unit,
+                r.default.as_deref().unwrap_or(""),
+                r.description
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Restores the default SIGPIPE action, so `scc ... | head` ends quietly like other Unix
@@ -56,6 +105,7 @@ fn main() -> ExitCode {
         Command::Mix(cmd) => mix::run(cmd, cli.json),
         Command::Fracture(cmd) => fracture::run(cmd, cli.json),
         Command::Lbox(cmd) => lbox::run(cmd, cli.json),
+        Command::Apparatus { name } => apparatus(name, cli.json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
