@@ -432,11 +432,13 @@ mod tests {
             .collect()
     }
 
-    /// Every output of the L-box's table is a field of `SccLboxObservation`, under the
+    /// Every field of `SccLboxObservation` is an output of the L-box's table, under the
     /// table's name in lower case (the classes of `agg_*_<class>` as the elements of one
-    /// array), and the struct holds nothing the table lacks.
+    /// array), so the C names cannot drift from the FMU's. An output C does not see (one
+    /// added after the struct's layout was fixed) is allowed; the outputs the struct was made
+    /// with are all there.
     #[test]
-    fn the_c_observation_has_a_field_for_every_output_of_the_table() {
+    fn the_c_observation_fields_are_outputs_of_the_table() {
         let fields = header_fields("SccLboxObservation");
         // `stopped` predates the table (`flow_stopped`); the C name stays for source
         // compatibility, since C has no aliases.
@@ -446,16 +448,11 @@ mod tests {
             n if n.starts_with("agg_section_") => "agg_section".to_string(),
             n => n.to_lowercase(),
         };
-        let mut expected: Vec<String> = Vec::new();
-        for o in LboxApparatus::outputs() {
-            let name = c_name(o.name);
-            if !expected.contains(&name) {
-                expected.push(name);
-            }
+        let outputs: Vec<String> =
+            LboxApparatus::outputs().iter().map(|o| c_name(o.name)).collect();
+        for f in &fields {
+            assert!(outputs.contains(f), "scc.h field {f} is no output of the table");
         }
-        expected.sort();
-        let mut fields_sorted = fields.clone();
-        fields_sorted.sort();
-        assert_eq!(fields_sorted, expected, "scc.h fields {fields:?}");
+        assert_eq!(fields.len(), 12, "{fields:?}: the struct's layout is fixed (c-api.md)");
     }
 }
