@@ -294,42 +294,7 @@ fn write_file(path: &Path, text: &str) -> CliResult {
 pub fn run(cmd: FractureCommand, json: bool) -> CliResult {
     match cmd {
         FractureCommand::Wof { csv, beam, self_weight } => {
-            let mut g_f = Vec::new();
-            for path in &csv {
-                let (d, p) = read_columns(
-                    path,
-                    &[("deflection_mm", 1e-3), ("deflection_m", 1.0)],
-                    LOAD_COLUMNS,
-                )?;
-                let value = fracture::work_of_fracture(
-                    &d,
-                    &p,
-                    beam.depth,
-                    beam.width,
-                    beam.notch,
-                    self_weight,
-                )
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-                g_f.push(value);
-            }
-            let statistics = if g_f.len() >= 2 { Some(fracture::statistics(&g_f)?) } else { None };
-            let files: Vec<String> = csv.iter().map(|p| p.display().to_string()).collect();
-            if json {
-                return print_json(&WofReport { files, g_f, statistics });
-            }
-            for (f, g) in files.iter().zip(&g_f) {
-                println!("G_f {:>9.2} N/m  {f}  (Eq. 6.1)", g);
-            }
-            if let Some(s) = statistics {
-                println!(
-                    "mean {:.2} N/m, SD {:.2} N/m, COV {:.1} %  (n = {})",
-                    s.mean,
-                    s.standard_deviation,
-                    100.0 * s.cov,
-                    s.count
-                );
-            }
-            Ok(())
+            work_of_fracture(csv, beam, self_weight, json)
         }
         FractureCommand::Sbe {
             gf_shallow,
@@ -340,210 +305,310 @@ pub fn run(cmd: FractureCommand, json: bool) -> CliResult {
             alpha_deep,
             point,
             depth,
-        } => {
-            let mut notch_statistics = None;
-            let (gf_shallow, gf_deep) = if !shallow_values.is_empty() {
-                let shallow = fracture::statistics(&shallow_values)?;
-                let deep = fracture::statistics(&deep_values)?;
-                notch_statistics = Some((shallow, deep));
-                (Some(shallow.mean), Some(deep.mean))
-            } else {
-                (gf_shallow, gf_deep)
-            };
-            let result = match (gf_shallow, gf_deep) {
-                (Some(g1), Some(g2)) => {
-                    fracture::simplified_boundary_effect(g1, alpha_shallow, g2, alpha_deep, depth)?
-                }
-                _ => {
-                    let mut alphas = Vec::new();
-                    let mut g_fs = Vec::new();
-                    for p in &point {
-                        let (a, g) = p.split_once('=').ok_or_else(|| {
-                            format!("--point '{p}': write a/W=G_f, e.g. 0.1=73.4")
-                        })?;
-                        alphas.push(a.trim().parse::<f64>().map_err(|_| format!("--point '{p}'"))?);
-                        g_fs.push(energy(g.trim())?);
-                    }
-                    if alphas.is_empty() {
-                        return Err("give --gf-shallow and --gf-deep, or --point a/W=G_f".into());
-                    }
-                    fracture::sbe_least_squares(&alphas, &g_fs, depth)?
-                }
-            };
-            if json {
-                #[derive(Serialize)]
-                struct SbeReport<'a> {
-                    #[serde(flatten)]
-                    result: &'a fracture::SbeResult,
-                    shallow: Option<fracture::Statistics>,
-                    deep: Option<fracture::Statistics>,
-                }
-                return print_json(&SbeReport {
-                    result: &result,
-                    shallow: notch_statistics.map(|s| s.0),
-                    deep: notch_statistics.map(|s| s.1),
-                });
-            }
-            if let Some((shallow, deep)) = notch_statistics {
-                for (name, alpha, s) in
-                    [("shallow", alpha_shallow, shallow), ("deep", alpha_deep, deep)]
-                {
-                    println!(
-                        "{name:<8} a/W {alpha:.2}: mean G_f {:.2} N/m, SD {:.2}, COV {:.1} % (n = {})",
-                        s.mean,
-                        s.standard_deviation,
-                        100.0 * s.cov,
-                        s.count
-                    );
-                }
-            }
-            println!("G_F   {:>8.2} N/m  (size-independent, Eq. 6.7)", result.g_f_size_independent);
-            println!(
-                "a_l   {:>8.2} mm   (transition ligament length)",
-                result.transition_length * 1e3
-            );
-            let names: Vec<String> = result.branches.iter().map(|b| format!("{b:?}")).collect();
-            println!("Eq. 6.7 branch per notch: {}", names.join(", "));
-            if result.rms_residual > 0.0 {
-                println!("rms misfit {:.3} N/m", result.rms_residual);
-            }
-            Ok(())
-        }
+        } => size_independent_energy(
+            gf_shallow,
+            gf_deep,
+            shallow_values,
+            deep_values,
+            alpha_shallow,
+            alpha_deep,
+            point,
+            depth,
+            json,
+        ),
         FractureCommand::Hinge { beam, law, e_modulus, cmod, cmod_max, points } => {
-            let model = HingeModel::new(&beam.beam()?, &law.law()?, e_modulus)?;
-            let cmods = match cmod_max {
-                Some(max) => {
-                    let n = points.max(2);
-                    (0..n).map(|i| max * i as f64 / (n - 1) as f64).collect()
-                }
-                None if !cmod.is_empty() => cmod,
-                None => return Err("give --cmod values or --cmod-max".into()),
-            };
-            let thetas = model.thetas_at_cmods(&cmods)?;
-            let rows: Vec<HingeRow> = thetas
-                .iter()
-                .zip(&cmods)
-                .map(|(&t, &c)| {
-                    let p = model.point(t);
-                    HingeRow { cmod: c, load: p.load, phase: p.phase, crack_depth_ratio: p.alpha }
-                })
-                .collect();
-            if json {
-                return print_json(&rows);
-            }
-            println!("{:>10} {:>10} {:>8} {:>8}", "CMOD mm", "load kN", "phase", "d/h");
-            for r in &rows {
-                println!(
-                    "{:>10.4} {:>10.4} {:>8} {:>8.3}",
-                    r.cmod * 1e3,
-                    r.load / 1e3,
-                    format!("{:?}", r.phase),
-                    r.crack_depth_ratio
-                );
-            }
-            Ok(())
+            hinge_load(beam, law, e_modulus, cmod, cmod_max, points, json)
         }
         FractureCommand::Fit { csv, beam, plot, softening_plot } => {
-            let beam = beam.beam()?;
-            let (cmod, load) =
-                read_columns(&csv, &[("cmod_mm", 1e-3), ("cmod_m", 1.0)], LOAD_COLUMNS)?;
-            let fit = fracture::fit_hinge(&beam, &cmod, &load)?;
-            if let Some(path) = plot {
-                let model = HingeModel::new(&beam, &fit.law, fit.e_modulus)?;
-                let cmod_max = cmod.last().copied().unwrap_or(0.0);
-                let curve = model.curve_to_cmod(cmod_max, 200)?;
-                let measured: Vec<(f64, f64)> =
-                    cmod.iter().copied().zip(load.iter().copied()).collect();
-                let fitted: Vec<(f64, f64)> = curve.iter().map(|p| (p.cmod, p.load)).collect();
-                let title = format!(
-                    "Load-CMOD, a/W = {:.2}: hinge fit (rms {:.1} % of peak)",
-                    beam.notch_ratio(),
-                    100.0 * fit.relative_rms_error
-                );
-                write_file(&path, &fracture::plots::load_cmod_svg(&title, &measured, &fitted)?)?;
-            }
-            if let Some(path) = softening_plot {
-                let svg = fracture::plots::softening_svg(
-                    "Fitted bilinear softening (normalised)",
-                    &[("fit".to_string(), fit.law)],
-                )?;
-                write_file(&path, &svg)?;
-            }
-            if json {
-                return print_json(&fit);
-            }
-            print_law(&fit.law);
-            let u = &fit.uncertainty;
-            println!("E            {:>10.2} GPa", fit.e_modulus / 1e9);
-            println!(
-                "std. errors  f_t {:.3} MPa, E {:.2} GPa, w1 {:.4} mm, w_c {:.4} mm",
-                u.f_t / 1e6,
-                u.e_modulus / 1e9,
-                u.w1 * 1e3,
-                u.w2 * 1e3
-            );
-            println!(
-                "rms error    {:>10.1} N ({:.2} % of peak), {} iterations",
-                fit.rms_error,
-                100.0 * fit.relative_rms_error,
-                fit.iterations
-            );
-            Ok(())
+            fit_law(csv, beam, plot, softening_plot, json)
         }
         FractureCommand::Scale { law, g_f, f_ct, f_st, deep_a1, deep_a2, deep_b2, plot } => {
-            let fitted = law.law()?;
-            let f_t = match (f_ct, f_st) {
-                (Some(f), _) => f,
-                (None, Some(f)) => fracture::scaling::tensile_strength_from_split(f)?,
-                (None, None) => return Err("give --f-ct, or --f-st for f_t = 0.65 f_st".into()),
-            };
-            let deep = match (deep_a1, deep_a2, deep_b2) {
-                (Some(a1), Some(a2), Some(b2)) => Some(BilinearLaw::new(fitted.f_t, a1, a2, b2)?),
-                _ => None,
-            };
-            let scaled = match &deep {
-                Some(deep) => fracture::scale_shallow_and_deep(&fitted, deep, g_f, f_t)?,
-                None => fracture::scale_to_size_independent(&fitted, g_f, f_t)?,
-            };
-            if let Some(path) = plot {
-                let mut laws = vec![("fitted".to_string(), fitted)];
-                if let Some(deep) = deep {
-                    laws[0].0 = "shallow fit".into();
-                    laws.push(("deep fit".into(), deep));
-                }
-                laws.push((format!("G_F = {g_f:.1} N/m"), scaled.law));
-                let svg = fracture::plots::softening_svg(
-                    "Bilinear softening: fitted and scaled to G_F (normalised)",
-                    &laws,
-                )?;
-                write_file(&path, &svg)?;
-            }
-            if json {
-                return print_json(&ScaleReport {
-                    fitted,
-                    fitted_g_f: fitted.fracture_energy(),
-                    f_t,
-                    scaled,
-                });
-            }
-            println!(
-                "scaled to G_F = {g_f:.2} N/m with f_t = {:.3} MPa (Eqs. D.22-D.27):",
-                f_t / 1e6
-            );
-            print_law(&scaled.law);
-            Ok(())
+            scale_law(law, g_f, f_ct, f_st, deep_a1, deep_a2, deep_b2, plot, json)
         }
         FractureCommand::Lch { e_modulus, g_f, f_t } => {
-            let l_ch = fracture::characteristic_length(e_modulus, g_f, f_t)?;
-            if json {
-                #[derive(Serialize)]
-                struct Lch {
-                    l_ch: f64,
-                }
-                return print_json(&Lch { l_ch });
-            }
-            println!("l_ch = {:.1} mm  (Eq. 6.9)", l_ch * 1e3);
-            Ok(())
+            characteristic_length(e_modulus, g_f, f_t, json)
         }
     }
+}
+
+/// `scc fracture wof`: G_f of each curve, with statistics when there are several.
+fn work_of_fracture(csv: Vec<PathBuf>, beam: BeamArgs, self_weight: f64, json: bool) -> CliResult {
+    let mut g_f = Vec::new();
+    for path in &csv {
+        let (d, p) =
+            read_columns(path, &[("deflection_mm", 1e-3), ("deflection_m", 1.0)], LOAD_COLUMNS)?;
+        let value =
+            fracture::work_of_fracture(&d, &p, beam.depth, beam.width, beam.notch, self_weight)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        g_f.push(value);
+    }
+    let statistics = if g_f.len() >= 2 { Some(fracture::statistics(&g_f)?) } else { None };
+    let files: Vec<String> = csv.iter().map(|p| p.display().to_string()).collect();
+    if json {
+        return print_json(&WofReport { files, g_f, statistics });
+    }
+    for (f, g) in files.iter().zip(&g_f) {
+        println!("G_f {:>9.2} N/m  {f}  (Eq. 6.1)", g);
+    }
+    if let Some(s) = statistics {
+        println!(
+            "mean {:.2} N/m, SD {:.2} N/m, COV {:.1} %  (n = {})",
+            s.mean,
+            s.standard_deviation,
+            100.0 * s.cov,
+            s.count
+        );
+    }
+    Ok(())
+}
+
+/// `scc fracture sbe`: size-independent G_F and a_l, from notch means, per-beam values or points.
+#[allow(clippy::too_many_arguments)] // one parameter per flag of `scc fracture sbe`
+fn size_independent_energy(
+    gf_shallow: Option<f64>,
+    gf_deep: Option<f64>,
+    shallow_values: Vec<f64>,
+    deep_values: Vec<f64>,
+    alpha_shallow: f64,
+    alpha_deep: f64,
+    point: Vec<String>,
+    depth: f64,
+    json: bool,
+) -> CliResult {
+    let mut notch_statistics = None;
+    let (gf_shallow, gf_deep) = if !shallow_values.is_empty() {
+        let shallow = fracture::statistics(&shallow_values)?;
+        let deep = fracture::statistics(&deep_values)?;
+        notch_statistics = Some((shallow, deep));
+        (Some(shallow.mean), Some(deep.mean))
+    } else {
+        (gf_shallow, gf_deep)
+    };
+    let result = match (gf_shallow, gf_deep) {
+        (Some(g1), Some(g2)) => {
+            fracture::simplified_boundary_effect(g1, alpha_shallow, g2, alpha_deep, depth)?
+        }
+        _ => {
+            let mut alphas = Vec::new();
+            let mut g_fs = Vec::new();
+            for p in &point {
+                let (a, g) = p
+                    .split_once('=')
+                    .ok_or_else(|| format!("--point '{p}': write a/W=G_f, e.g. 0.1=73.4"))?;
+                alphas.push(a.trim().parse::<f64>().map_err(|_| format!("--point '{p}'"))?);
+                g_fs.push(energy(g.trim())?);
+            }
+            if alphas.is_empty() {
+                return Err("give --gf-shallow and --gf-deep, or --point a/W=G_f".into());
+            }
+            fracture::sbe_least_squares(&alphas, &g_fs, depth)?
+        }
+    };
+    if json {
+        #[derive(Serialize)]
+        struct SbeReport<'a> {
+            #[serde(flatten)]
+            result: &'a fracture::SbeResult,
+            shallow: Option<fracture::Statistics>,
+            deep: Option<fracture::Statistics>,
+        }
+        return print_json(&SbeReport {
+            result: &result,
+            shallow: notch_statistics.map(|s| s.0),
+            deep: notch_statistics.map(|s| s.1),
+        });
+    }
+    print_sbe(&result, notch_statistics, alpha_shallow, alpha_deep);
+    Ok(())
+}
+
+/// The text report of `scc fracture sbe`.
+fn print_sbe(
+    result: &fracture::SbeResult,
+    notch_statistics: Option<(fracture::Statistics, fracture::Statistics)>,
+    alpha_shallow: f64,
+    alpha_deep: f64,
+) {
+    if let Some((shallow, deep)) = notch_statistics {
+        for (name, alpha, s) in [("shallow", alpha_shallow, shallow), ("deep", alpha_deep, deep)] {
+            println!(
+                "{name:<8} a/W {alpha:.2}: mean G_f {:.2} N/m, SD {:.2}, COV {:.1} % (n = {})",
+                s.mean,
+                s.standard_deviation,
+                100.0 * s.cov,
+                s.count
+            );
+        }
+    }
+    println!("G_F   {:>8.2} N/m  (size-independent, Eq. 6.7)", result.g_f_size_independent);
+    println!("a_l   {:>8.2} mm   (transition ligament length)", result.transition_length * 1e3);
+    let names: Vec<String> = result.branches.iter().map(|b| format!("{b:?}")).collect();
+    println!("Eq. 6.7 branch per notch: {}", names.join(", "));
+    if result.rms_residual > 0.0 {
+        println!("rms misfit {:.3} N/m", result.rms_residual);
+    }
+}
+
+/// `scc fracture hinge`: load of the hinge model at the given (or evenly spaced) CMODs.
+fn hinge_load(
+    beam: BeamArgs,
+    law: LawArgs,
+    e_modulus: f64,
+    cmod: Vec<f64>,
+    cmod_max: Option<f64>,
+    points: usize,
+    json: bool,
+) -> CliResult {
+    let model = HingeModel::new(&beam.beam()?, &law.law()?, e_modulus)?;
+    let cmods = match cmod_max {
+        Some(max) => {
+            let n = points.max(2);
+            (0..n).map(|i| max * i as f64 / (n - 1) as f64).collect()
+        }
+        None if !cmod.is_empty() => cmod,
+        None => return Err("give --cmod values or --cmod-max".into()),
+    };
+    let thetas = model.thetas_at_cmods(&cmods)?;
+    let rows: Vec<HingeRow> = thetas
+        .iter()
+        .zip(&cmods)
+        .map(|(&t, &c)| {
+            let p = model.point(t);
+            HingeRow { cmod: c, load: p.load, phase: p.phase, crack_depth_ratio: p.alpha }
+        })
+        .collect();
+    if json {
+        return print_json(&rows);
+    }
+    println!("{:>10} {:>10} {:>8} {:>8}", "CMOD mm", "load kN", "phase", "d/h");
+    for r in &rows {
+        println!(
+            "{:>10.4} {:>10.4} {:>8} {:>8.3}",
+            r.cmod * 1e3,
+            r.load / 1e3,
+            format!("{:?}", r.phase),
+            r.crack_depth_ratio
+        );
+    }
+    Ok(())
+}
+
+/// `scc fracture fit`: inverse analysis of a measured load-CMOD curve, with optional plots.
+fn fit_law(
+    csv: PathBuf,
+    beam: BeamArgs,
+    plot: Option<PathBuf>,
+    softening_plot: Option<PathBuf>,
+    json: bool,
+) -> CliResult {
+    let beam = beam.beam()?;
+    let (cmod, load) = read_columns(&csv, &[("cmod_mm", 1e-3), ("cmod_m", 1.0)], LOAD_COLUMNS)?;
+    let fit = fracture::fit_hinge(&beam, &cmod, &load)?;
+    if let Some(path) = plot {
+        let model = HingeModel::new(&beam, &fit.law, fit.e_modulus)?;
+        let cmod_max = cmod.last().copied().unwrap_or(0.0);
+        let curve = model.curve_to_cmod(cmod_max, 200)?;
+        let measured: Vec<(f64, f64)> = cmod.iter().copied().zip(load.iter().copied()).collect();
+        let fitted: Vec<(f64, f64)> = curve.iter().map(|p| (p.cmod, p.load)).collect();
+        let title = format!(
+            "Load-CMOD, a/W = {:.2}: hinge fit (rms {:.1} % of peak)",
+            beam.notch_ratio(),
+            100.0 * fit.relative_rms_error
+        );
+        write_file(&path, &fracture::plots::load_cmod_svg(&title, &measured, &fitted)?)?;
+    }
+    if let Some(path) = softening_plot {
+        let svg = fracture::plots::softening_svg(
+            "Fitted bilinear softening (normalised)",
+            &[("fit".to_string(), fit.law)],
+        )?;
+        write_file(&path, &svg)?;
+    }
+    if json {
+        return print_json(&fit);
+    }
+    print_law(&fit.law);
+    let u = &fit.uncertainty;
+    println!("E            {:>10.2} GPa", fit.e_modulus / 1e9);
+    println!(
+        "std. errors  f_t {:.3} MPa, E {:.2} GPa, w1 {:.4} mm, w_c {:.4} mm",
+        u.f_t / 1e6,
+        u.e_modulus / 1e9,
+        u.w1 * 1e3,
+        u.w2 * 1e3
+    );
+    println!(
+        "rms error    {:>10.1} N ({:.2} % of peak), {} iterations",
+        fit.rms_error,
+        100.0 * fit.relative_rms_error,
+        fit.iterations
+    );
+    Ok(())
+}
+
+/// `scc fracture scale`: scale a fitted law (and optionally a deep-notch fit) to G_F.
+#[allow(clippy::too_many_arguments)] // one parameter per flag of `scc fracture scale`
+fn scale_law(
+    law: LawArgs,
+    g_f: f64,
+    f_ct: Option<f64>,
+    f_st: Option<f64>,
+    deep_a1: Option<f64>,
+    deep_a2: Option<f64>,
+    deep_b2: Option<f64>,
+    plot: Option<PathBuf>,
+    json: bool,
+) -> CliResult {
+    let fitted = law.law()?;
+    let f_t = match (f_ct, f_st) {
+        (Some(f), _) => f,
+        (None, Some(f)) => fracture::scaling::tensile_strength_from_split(f)?,
+        (None, None) => return Err("give --f-ct, or --f-st for f_t = 0.65 f_st".into()),
+    };
+    let deep = match (deep_a1, deep_a2, deep_b2) {
+        (Some(a1), Some(a2), Some(b2)) => Some(BilinearLaw::new(fitted.f_t, a1, a2, b2)?),
+        _ => None,
+    };
+    let scaled = match &deep {
+        Some(deep) => fracture::scale_shallow_and_deep(&fitted, deep, g_f, f_t)?,
+        None => fracture::scale_to_size_independent(&fitted, g_f, f_t)?,
+    };
+    if let Some(path) = plot {
+        let mut laws = vec![("fitted".to_string(), fitted)];
+        if let Some(deep) = deep {
+            laws[0].0 = "shallow fit".into();
+            laws.push(("deep fit".into(), deep));
+        }
+        laws.push((format!("G_F = {g_f:.1} N/m"), scaled.law));
+        let svg = fracture::plots::softening_svg(
+            "Bilinear softening: fitted and scaled to G_F (normalised)",
+            &laws,
+        )?;
+        write_file(&path, &svg)?;
+    }
+    if json {
+        return print_json(&ScaleReport {
+            fitted,
+            fitted_g_f: fitted.fracture_energy(),
+            f_t,
+            scaled,
+        });
+    }
+    println!("scaled to G_F = {g_f:.2} N/m with f_t = {:.3} MPa (Eqs. D.22-D.27):", f_t / 1e6);
+    print_law(&scaled.law);
+    Ok(())
+}
+
+/// `scc fracture lch`: characteristic length l_ch.
+fn characteristic_length(e_modulus: f64, g_f: f64, f_t: f64, json: bool) -> CliResult {
+    let l_ch = fracture::characteristic_length(e_modulus, g_f, f_t)?;
+    if json {
+        #[derive(Serialize)]
+        struct Lch {
+            l_ch: f64,
+        }
+        return print_json(&Lch { l_ch });
+    }
+    println!("l_ch = {:.1} mm  (Eq. 6.9)", l_ch * 1e3);
+    Ok(())
 }
