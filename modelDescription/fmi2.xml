@@ -2,7 +2,7 @@
 <!-- The FMI 2.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
      `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
      A test fails when this file differs from what the tables give. -->
-<fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{7d6d0534-087a-4349-a488-8162e254cfb3}"
+<fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{3611ccbe-84be-47bd-9c0b-5c833a9127fa}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SccLBox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true"
@@ -68,20 +68,22 @@
     <!-- index 21 -->
     <ScalarVariable name="kinetic_energy" valueReference="28" description="Kinetic energy of the fluid" causality="output" variability="continuous"><Real unit="J"/></ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="agg_passed_ge20" valueReference="30" description="Aggregates >= 20 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="gate_open_fraction" valueReference="29" description="Fraction of the opening the gate has cleared (0 closed, 1 open)" causality="output" variability="continuous"><Real/></ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="agg_passed_16_20" valueReference="31" description="Aggregates 16-20 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="agg_passed_ge20" valueReference="30" description="Aggregates >= 20 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="agg_passed_12_16" valueReference="32" description="Aggregates 12-16 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="agg_passed_16_20" valueReference="31" description="Aggregates 16-20 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="agg_passed_8_12" valueReference="33" description="Aggregates 8-12 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="agg_passed_12_16" valueReference="32" description="Aggregates 12-16 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="agg_section_ge20" valueReference="40" description="Mean count >= 20 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="agg_passed_8_12" valueReference="33" description="Aggregates 8-12 mm that passed the bars" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="agg_section_16_20" valueReference="41" description="Mean count 16-20 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="agg_section_ge20" valueReference="40" description="Mean count >= 20 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="agg_section_12_16" valueReference="42" description="Mean count 12-16 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="agg_section_16_20" valueReference="41" description="Mean count 16-20 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
     <!-- index 29 -->
+    <ScalarVariable name="agg_section_12_16" valueReference="42" description="Mean count 12-16 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <!-- index 30 -->
     <ScalarVariable name="agg_section_8_12" valueReference="43" description="Mean count 8-12 mm cut by sections A-A and B-B" causality="output" variability="continuous"><Real/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -103,6 +105,7 @@
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="30"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -122,6 +125,7 @@
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="30"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -5,7 +5,7 @@
      Units are given through declared types (TypeDefinitions), which the standard makes
      equivalent to a unit attribute: the `fmi` crate 0.8.0 (fmi-schema 0.8.0) refuses a unit
      attribute on a Float64 variable (docs/FMU.md, "A second importer"). -->
-<fmiModelDescription fmiVersion="3.0" modelName="SccLBox" instantiationToken="{7d6d0534-087a-4349-a488-8162e254cfb3}"
+<fmiModelDescription fmiVersion="3.0" modelName="SccLBox" instantiationToken="{3611ccbe-84be-47bd-9c0b-5c833a9127fa}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="SccLBox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true"
@@ -59,6 +59,7 @@
     <Boolean name="flow_stopped" valueReference="26" description="True once the flow has come to rest" causality="output" variability="discrete"/>
     <Float64 name="volume_error" valueReference="27" description="Relative change of fluid volume since release (health)" causality="output" variability="continuous"/>
     <Float64 name="kinetic_energy" valueReference="28" description="Kinetic energy of the fluid" causality="output" variability="continuous" declaredType="Energy"/>
+    <Float64 name="gate_open_fraction" valueReference="29" description="Fraction of the opening the gate has cleared (0 closed, 1 open)" causality="output" variability="continuous"/>
     <Int32 name="agg_passed_ge20" valueReference="30" description="Aggregates >= 20 mm that passed the bars" causality="output" variability="discrete"/>
     <Int32 name="agg_passed_16_20" valueReference="31" description="Aggregates 16-20 mm that passed the bars" causality="output" variability="discrete"/>
     <Int32 name="agg_passed_12_16" valueReference="32" description="Aggregates 12-16 mm that passed the bars" causality="output" variability="discrete"/>
@@ -80,6 +81,7 @@
     <Output valueReference="26"/>
     <Output valueReference="27"/>
     <Output valueReference="28"/>
+    <Output valueReference="29"/>
     <Output valueReference="30"/>
     <Output valueReference="31"/>
     <Output valueReference="32"/>
@@ -99,6 +101,7 @@
     <InitialUnknown valueReference="26"/>
     <InitialUnknown valueReference="27"/>
     <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="29"/>
     <InitialUnknown valueReference="30"/>
     <InitialUnknown valueReference="31"/>
     <InitialUnknown valueReference="32"/>

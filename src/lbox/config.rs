@@ -265,6 +265,8 @@ pub struct LboxObservation {
     pub kinetic_energy: f64,
     /// Relative change of fluid volume since release.
     pub volume_error: f64,
+    /// Fraction of the opening the gate's lower edge has cleared: 0 closed, 1 fully open.
+    pub gate_open_fraction: f64,
 }
 
 #[cfg(test)]

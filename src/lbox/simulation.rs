@@ -307,6 +307,7 @@ impl Apparatus for LboxApparatus {
             agg_section,
             kinetic_energy: symmetry * kinetic,
             volume_error,
+            gate_open_fraction: (self.gate.edge_height(time) / g.channel_height).clamp(0.0, 1.0),
         })
     }
 

@@ -216,6 +216,15 @@ pub const OUTPUTS: &[Output<LboxObservation>] = &[
         "Relative change of fluid volume since release (health)",
         |o| Value::Real(o.volume_error)
     ),
+    output!(
+        "gate_open_fraction",
+        29,
+        Real,
+        Continuous,
+        "",
+        "Fraction of the opening the gate has cleared (0 closed, 1 open)",
+        |o| Value::Real(o.gate_open_fraction)
+    ),
 ];
 
 /// FMI 3 array views of the aggregate counts (classes >= 20, 16-20, 12-16, 8-12 mm).
