@@ -295,11 +295,15 @@ fn the_legacy_csv_names_and_json_keys_are_kept_for_one_release() {
     let header = |p: &std::path::Path| {
         std::fs::read_to_string(p).unwrap().lines().next().unwrap().to_string()
     };
-    assert_eq!(
-        header(&legacy),
-        "time_s,flow_front_m,h1_m,h2_m,h2_h1,t200_s,t400_s,stopped,agg_passed_ge_20,\
+    // The outputs the old CSV had, under their old names, then those added since.
+    assert!(
+        header(&legacy).starts_with(
+            "time_s,flow_front_m,h1_m,h2_m,h2_h1,t200_s,t400_s,stopped,agg_passed_ge_20,\
          agg_passed_16_20,agg_passed_12_16,agg_passed_8_12,agg_section_ge_20,agg_section_16_20,\
-         agg_section_12_16,agg_section_8_12,kinetic_energy_j,volume_error"
+         agg_section_12_16,agg_section_8_12,kinetic_energy_j,volume_error,"
+        ),
+        "{}",
+        header(&legacy)
     );
     let body = |p: &std::path::Path| {
         std::fs::read_to_string(p).unwrap().lines().skip(1).collect::<Vec<_>>().join("\n")
