@@ -13,6 +13,7 @@
 //! All quantities are SI: m, s, kg, N, Pa, Pa s.
 
 pub mod apparatus;
+pub mod dam_break;
 pub mod error;
 pub mod ffi;
 /// FMI entry points live in the FMI headers' namespace, not in scc.h.

@@ -177,8 +177,15 @@ pub struct Registered {
 }
 
 /// Every apparatus served. Adding one is one line here.
-pub const REGISTRY: &[Registered] = &[Registered {
-    name: crate::lbox::LboxApparatus::NAME,
-    description: "L-box test of EN 12350-10 / EFNARC (thesis Ch. 7)",
-    table: table_rows::<crate::lbox::LboxApparatus>,
-}];
+pub const REGISTRY: &[Registered] = &[
+    Registered {
+        name: crate::lbox::LboxApparatus::NAME,
+        description: "L-box test of EN 12350-10 / EFNARC (thesis Ch. 7)",
+        table: table_rows::<crate::lbox::LboxApparatus>,
+    },
+    Registered {
+        name: crate::dam_break::DamBreak::NAME,
+        description: "Dam break of a fluid column (Martin & Moyce 1952), the verification surge",
+        table: table_rows::<crate::dam_break::DamBreak>,
+    },
+];
