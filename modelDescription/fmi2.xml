@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The FMI 2.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
-     `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
-     A test fails when this file differs from what the tables give. -->
+     `scc-fmu` (its describe option) from the tables of the `lbox` apparatus; reviewed and
+     committed. A test fails when this file differs from what the tables give. -->
 <fmiModelDescription fmiVersion="2.0" modelName="SccLBox" guid="{3611ccbe-84be-47bd-9c0b-5c833a9127fa}"
   description="SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), with the gate lifted over a finite time"
   author="libscc" version="0.1.0" generationTool="libscc scc-fmu" variableNamingConvention="flat" numberOfEventIndicators="0">

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The FMI 3.0 model description of the SccLBox FMU (docs/contracts/fmu.md), written by
-     `scc-fmu --describe` from the tables of the `lbox` apparatus; reviewed and committed.
-     A test fails when this file differs from what the tables give.
+     `scc-fmu` (its describe option) from the tables of the `lbox` apparatus; reviewed and
+     committed. A test fails when this file differs from what the tables give.
      Units are given through declared types (TypeDefinitions), which the standard makes
      equivalent to a unit attribute: the `fmi` crate 0.8.0 (fmi-schema 0.8.0) refuses a unit
      attribute on a Float64 variable (docs/FMU.md, "A second importer"). -->

@@ -82,11 +82,12 @@ fn header(model: &ServedModel, fmi3: bool) -> String {
     let id = model.identifier;
     let (what, token_attr) = if fmi3 { ("3.0", "instantiationToken") } else { ("2.0", "guid") };
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    // An XML comment may not hold two hyphens in a row, so the flag is named, not spelled.
     let _ = writeln!(
         x,
         "<!-- The FMI {what} model description of the {id} FMU (docs/contracts/fmu.md), written by\n     \
-         `scc-fmu --describe` from the tables of the `{}` apparatus; reviewed and committed.\n     \
-         A test fails when this file differs from what the tables give.{} -->",
+         `scc-fmu` (its describe option) from the tables of the `{}` apparatus; reviewed and\n     \
+         committed. A test fails when this file differs from what the tables give.{} -->",
         model.apparatus,
         if fmi3 {
             "\n     Units are given through declared types (TypeDefinitions), which the standard makes\n     \
@@ -296,6 +297,10 @@ mod tests {
                     "{file} is stale: run `cargo run --release --bin scc-fmu -- --describe modelDescription` and \
                      review the diff"
                 );
+                for comment in written.split("<!--").skip(1) {
+                    let text = comment.split("-->").next().unwrap();
+                    assert!(!text.contains("--"), "{file}: '--' in an XML comment: {text}");
+                }
                 let desc = description::parse(&written).unwrap();
                 let fresh = (model.factory)();
                 let problems = description::check(
