@@ -124,15 +124,6 @@ pub struct TableRow {
     pub default: Option<String>,
 }
 
-fn causality_name(c: table::Causality) -> &'static str {
-    match c {
-        table::Causality::Independent => "independent",
-        table::Causality::Parameter => "parameter",
-        table::Causality::Input => "input",
-        table::Causality::Output => "output",
-    }
-}
-
 fn kind_name(t: VarType) -> &'static str {
     match t {
         VarType::Real => "real",
@@ -147,7 +138,7 @@ pub fn table_rows<A: Apparatus>() -> Vec<TableRow> {
     let settings = A::settings().iter().map(|s| TableRow {
         name: s.name,
         id: s.id,
-        causality: causality_name(s.causality),
+        causality: s.causality.name(),
         kind: kind_name(s.var_type),
         unit: s.unit,
         description: s.description,
@@ -156,7 +147,7 @@ pub fn table_rows<A: Apparatus>() -> Vec<TableRow> {
     let outputs = A::outputs().iter().map(|o| TableRow {
         name: o.name,
         id: o.id,
-        causality: causality_name(o.causality),
+        causality: o.causality.name(),
         kind: kind_name(o.var_type),
         unit: o.unit,
         description: o.description,

@@ -93,6 +93,17 @@ pub enum Variability {
     Fixed,
 }
 
+impl Variability {
+    /// The name FMI gives it ("continuous", "discrete", "fixed").
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Continuous => "continuous",
+            Variability::Discrete => "discrete",
+            Variability::Fixed => "fixed",
+        }
+    }
+}
+
 /// What an entry of the tables is to a host (FMI causality).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -104,6 +115,18 @@ pub enum Causality {
     Input,
     /// Measured by the apparatus.
     Output,
+}
+
+impl Causality {
+    /// The name FMI gives it ("independent", "parameter", "input", "output").
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Independent => "independent",
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
 }
 
 /// One output of an apparatus (or its time), read from its observation `O`.
@@ -127,6 +150,24 @@ pub struct Output<O> {
     /// The CSV column name it had before this table (kept for one release: the CLI's
     /// `--csv-names legacy`).
     pub legacy: Option<&'static str>,
+}
+
+impl<O> Output<O> {
+    /// The simulated time, read by `read`: the first entry of every output table (the FMU's
+    /// independent variable, value reference 0).
+    pub const fn time(read: fn(&O) -> Value) -> Self {
+        Output {
+            name: "time",
+            id: 0,
+            var_type: VarType::Real,
+            causality: Causality::Independent,
+            variability: Variability::Continuous,
+            unit: "s",
+            description: "Simulation time",
+            read,
+            legacy: None,
+        }
+    }
 }
 
 /// One setting of an apparatus's configuration `C`: a parameter, or an input a master may

@@ -143,17 +143,7 @@ pub const SETTINGS: &[Setting<DamBreakConfig>] = &[
 
 /// Outputs.
 pub const OUTPUTS: &[Output<DamBreakObservation>] = &[
-    Output {
-        name: "time",
-        id: 0,
-        var_type: VarType::Real,
-        causality: Causality::Independent,
-        variability: Variability::Continuous,
-        unit: "s",
-        description: "Simulation time",
-        read: |o| Value::Real(o.time),
-        legacy: None,
-    },
+    Output::time(|o| Value::Real(o.time)),
     Output {
         name: "front",
         id: 10,

@@ -265,8 +265,11 @@ impl<A: Apparatus> CoSimModel for ApparatusFmu<A> {
             return Err(bad(&format!("model time {time} s is not the run's time {run_time} s")));
         }
         // The configuration is the run's but for inputs set since the last step, and those
-        // are checked as the next step will apply them (on a copy: nothing changes yet).
-        if let Some(run) = &run {
+        // are checked as the next step will apply them (on a copy: nothing changes yet). A
+        // configuration equal to the run's needs no check, and no copy of the particles.
+        if let Some(run) = &run
+            && saved.config != *run.config()
+        {
             run.clone().set_config(saved.config.clone())?;
         }
         Ok(Box::new(ApparatusFmu::<A> {

@@ -199,15 +199,6 @@ fn declared(e: &BytesStart, var_type: Option<VarType>) -> Result<DeclaredVariabl
     })
 }
 
-fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Independent => "independent",
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
 /// Every disagreement between the XML and what the binary serves; empty when they agree.
 pub fn check(
     desc: &ModelDescription,
@@ -250,7 +241,7 @@ pub fn check(
                 v.name, d.var_type, v.var_type
             ));
         }
-        if d.causality != causality_name(v.causality) {
+        if d.causality != v.causality.name() {
             problems.push(format!(
                 "{}: XML causality {} but the binary serves {:?}",
                 v.name, d.causality, v.causality

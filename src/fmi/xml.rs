@@ -3,7 +3,7 @@
 //! --describe` regenerates them, and a test fails when a committed one is stale.
 
 use super::instance::LOG_CATEGORIES;
-use super::model::{Causality, CoSimModel, Value, VarType, Variability, Variable};
+use super::model::{Causality, CoSimModel, Value, VarType, Variable};
 use super::served::ServedModel;
 use std::fmt::Write;
 
@@ -33,23 +33,6 @@ fn unit(name: &str) -> &'static (&'static str, &'static str, &'static str) {
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('"', "&quot;")
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Independent => "independent",
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Continuous => "continuous",
-        Variability::Discrete => "discrete",
-        Variability::Fixed => "fixed",
-    }
 }
 
 fn start(value: Value) -> String {
@@ -180,7 +163,7 @@ fn model_variables(model: &dyn CoSimModel, fmi3: bool) -> String {
                 a.name,
                 a.vr,
                 escape(a.description),
-                variability(first.variability),
+                first.variability.name(),
                 a.elements.len(),
                 t = fmi3_type(first.var_type),
             );
@@ -251,8 +234,8 @@ fn variable_fmi2(v: &Variable, model: &dyn CoSimModel) -> String {
         v.name,
         v.vr,
         escape(v.description),
-        causality(v.causality),
-        variability(v.variability),
+        v.causality.name(),
+        v.variability.name(),
     )
 }
 
@@ -271,8 +254,8 @@ fn variable_fmi3(v: &Variable, model: &dyn CoSimModel) -> String {
         v.name,
         v.vr,
         escape(v.description),
-        causality(v.causality),
-        variability(v.variability),
+        v.causality.name(),
+        v.variability.name(),
     )
 }
 

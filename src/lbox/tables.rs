@@ -117,17 +117,7 @@ macro_rules! output {
 
 /// The time and the outputs, in the order of the CSV columns.
 pub const OUTPUTS: &[Output<LboxObservation>] = &[
-    Output {
-        name: "time",
-        id: 0,
-        var_type: VarType::Real,
-        causality: Causality::Independent,
-        variability: Variability::Continuous,
-        unit: "s",
-        description: "Simulation time",
-        read: |o| Value::Real(o.time),
-        legacy: Some("time_s"),
-    },
+    Output { legacy: Some("time_s"), ..Output::time(|o| Value::Real(o.time)) },
     output!("flow_front", 20, Real, Continuous, "m",
         "Front position in the horizontal channel, from the gate",
         |o| Value::Real(o.flow_front), legacy: "flow_front_m"),
