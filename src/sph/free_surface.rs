@@ -83,7 +83,7 @@ mod tests {
             }
         }
         let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity { axes: [Some((0.0, 30.0)), None], mirror: None };
+        let p = Periodicity { axes: [Some((0.0, 30.0)), None], mirrors: Default::default() };
         let fg = CellGrid::build(&positions, 0..fluid, kernel.support(), &p).unwrap();
         let wg = CellGrid::build(&positions, fluid..positions.len(), kernel.support(), &p).unwrap();
         let list = NeighbourList::build(&positions, fluid, &[&fg, &wg], &kernel, 1.0, &p);

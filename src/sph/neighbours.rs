@@ -20,13 +20,13 @@ use super::kernel::Wendland;
 use crate::{Error, Result};
 use rayon::prelude::*;
 
-/// The topology of the domain: periodic axes, and an optional mirror plane.
+/// The topology of the domain: periodic axes, and up to two mirror planes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Periodicity<const D: usize> {
     /// Per axis, `Some((lower, length))` when the axis is periodic.
     pub axes: [Option<(f64, f64)>; D],
-    /// A symmetry plane that bounds the fluid from above on its axis.
-    pub mirror: Option<Mirror>,
+    /// Symmetry planes that bound the fluid from above on their axes.
+    pub mirrors: Mirrors,
 }
 
 /// A symmetry plane `x[axis] = plane` with the fluid on its lower side. Every fluid particle
@@ -62,9 +62,96 @@ impl Mirror {
     }
 }
 
+/// Up to two mirror planes on different axes: a half domain (one) or a quarter domain (two,
+/// as the slump cone's two vertical symmetry planes). Planes on different axes are
+/// orthogonal, so their reflections commute and a particle near both has three images: one
+/// in each plane and one in both (the corner's). An image is named by a bit mask, bit `b` set
+/// for a reflection in plane `b`; 0 is the particle itself.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Mirrors {
+    planes: [Option<Mirror>; 2],
+}
+
+impl Mirrors {
+    /// One plane.
+    pub fn one(mirror: Mirror) -> Self {
+        Mirrors { planes: [Some(mirror), None] }
+    }
+
+    /// Adds a plane; refused for a third plane or a second one on the same axis.
+    pub fn add(&mut self, mirror: Mirror) -> Result<()> {
+        if self.planes().any(|m| m.axis == mirror.axis) {
+            return Err(Error::InvalidArgument(format!(
+                "axis {} already has a mirror plane",
+                mirror.axis
+            )));
+        }
+        match self.planes.iter_mut().find(|p| p.is_none()) {
+            Some(slot) => {
+                *slot = Some(mirror);
+                Ok(())
+            }
+            None => Err(Error::InvalidArgument("at most two mirror planes".into())),
+        }
+    }
+
+    /// Whether there is no plane.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.planes[0].is_none()
+    }
+
+    /// The planes.
+    pub fn planes(&self) -> impl Iterator<Item = Mirror> + '_ {
+        self.planes.iter().flatten().copied()
+    }
+
+    /// The planes an image is reflected in.
+    #[inline]
+    fn of_image(&self, image: u8) -> impl Iterator<Item = Mirror> + '_ {
+        self.planes
+            .iter()
+            .enumerate()
+            .filter(move |(b, _)| image & (1 << b) != 0)
+            .filter_map(|(_, m)| *m)
+    }
+
+    /// The axes whose component an image's vectors have reversed.
+    pub fn flipped_axes(&self, image: u8) -> impl Iterator<Item = usize> + '_ {
+        self.of_image(image).map(|m| m.axis)
+    }
+
+    /// Image `image` of the point `x`.
+    #[inline]
+    pub fn reflect<const D: usize>(&self, image: u8, x: &Vector<D>) -> Vector<D> {
+        self.of_image(image).fold(*x, |y, m| m.reflect(&y))
+    }
+
+    /// Image `image` of the vector `v` (velocity): the flipped axes' components reversed.
+    #[inline]
+    pub fn reflect_vector<const D: usize>(&self, image: u8, v: &Vector<D>) -> Vector<D> {
+        self.of_image(image).fold(*v, |w, m| m.reflect_vector(&w))
+    }
+
+    /// The images of a particle at `x` that can lie within `support` of it: those whose
+    /// every plane is closer than `support`.
+    #[inline]
+    pub fn images_near<const D: usize>(
+        &self,
+        x: &Vector<D>,
+        support: f64,
+    ) -> impl Iterator<Item = u8> + '_ {
+        let near = self.planes.iter().enumerate().fold(0u8, |mask, (b, m)| match m {
+            Some(m) if m.plane - x[m.axis] < support => mask | (1 << b),
+            _ => mask,
+        });
+        (1u8..4).filter(move |image| image & near == *image)
+    }
+}
+
 impl<const D: usize> Default for Periodicity<D> {
     fn default() -> Self {
-        Periodicity { axes: [None; D], mirror: None }
+        Periodicity { axes: [None; D], mirrors: Mirrors::default() }
     }
 }
 
@@ -91,15 +178,15 @@ impl<const D: usize> Periodicity<D> {
         }
     }
 
-    /// Brings a particle that crossed the mirror plane back to its image (position and
+    /// Brings a particle that crossed a mirror plane back to its image (position and
     /// velocity), as the symmetric flow's partner would cross in the other direction.
     #[inline]
     pub fn reflect_back(&self, x: &mut Vector<D>, v: &mut Vector<D>) {
-        if let Some(m) = self.mirror
-            && x[m.axis] > m.plane
-        {
-            *x = m.reflect(x);
-            *v = m.reflect_vector(v);
+        for m in self.mirrors.planes() {
+            if x[m.axis] > m.plane {
+                *x = m.reflect(x);
+                *v = m.reflect_vector(v);
+            }
         }
     }
 
@@ -378,11 +465,12 @@ pub struct NeighbourList<const D: usize> {
     /// Shao-Lo Laplacian weight `a_ij = -2 V_j F r^2 / ((r^2 + 0.01 h^2) c) >= 0`, with `c` the
     /// lattice calibration of `Wendland::lattice_laplacian_moment`.
     pub laplacian: Vec<f64>,
-    /// Whether the pair's neighbour is the mirror image of fluid particle `index` (its
-    /// velocity is then seen reflected, [`NeighbourList::seen_velocity`]).
-    pub image: Vec<bool>,
-    /// The mirror of the images, if any.
-    pub mirror: Option<Mirror>,
+    /// Which mirror image of fluid particle `index` the pair's neighbour is ([`Mirrors`];
+    /// 0: the particle itself). An image's velocity is seen reflected
+    /// ([`NeighbourList::seen_velocity`]).
+    pub image: Vec<u8>,
+    /// The mirror planes of the images.
+    pub mirrors: Mirrors,
     /// Per-task buffers of the search, kept with their capacity between rebuilds.
     scratch: Vec<Chunk<D>>,
 }
@@ -412,7 +500,7 @@ struct PairGeometry<'a, const D: usize> {
 struct Region<'a, const D: usize> {
     index: &'a mut [u32],
     offset: &'a mut [Vector<D>],
-    image: &'a mut [bool],
+    image: &'a mut [u8],
     kernel: &'a mut [f64],
     gradient: &'a mut [f64],
     laplacian: &'a mut [f64],
@@ -423,7 +511,7 @@ struct Region<'a, const D: usize> {
 impl<const D: usize> Region<'_, D> {
     /// Appends the pair `(j, r_ij)` with `|r_ij|^2 = r2` and its kernel terms.
     #[inline]
-    fn push(&mut self, pair: &PairGeometry<'_, D>, j: u32, r: Vector<D>, r2: f64, image: bool) {
+    fn push(&mut self, pair: &PairGeometry<'_, D>, j: u32, r: Vector<D>, r2: f64, image: u8) {
         let k = self.used;
         self.used += 1;
         if k >= self.index.len() {
@@ -565,7 +653,7 @@ impl<const D: usize> NeighbourList<D> {
             let total: usize = capacities.iter().sum();
             self.index.resize(total, 0);
             self.offset.resize(total, Vector::<D>::zeros());
-            self.image.resize(total, false);
+            self.image.resize(total, 0);
             self.kernel.resize(total, 0.0);
             self.gradient.resize(total, 0.0);
             self.laplacian.resize(total, 0.0);
@@ -605,7 +693,7 @@ impl<const D: usize> NeighbourList<D> {
                                     let r = periodicity.difference(&xi, &positions[j]);
                                     let r2 = r.norm_squared();
                                     if r2 < support2 {
-                                        region.push(&pair, j as u32, r, r2, false);
+                                        region.push(&pair, j as u32, r, r2, 0);
                                     }
                                 });
                             } else {
@@ -616,22 +704,23 @@ impl<const D: usize> NeighbourList<D> {
                                 {
                                     if r2 < support2 && j as usize != i {
                                         let r = xi - positions[j as usize];
-                                        region.push(&pair, j, r, r2, false);
+                                        region.push(&pair, j, r, r2, 0);
                                     }
                                 }
                             }
                             if g == 0 {
-                                if let Some(m) = periodicity.mirror
-                                    && m.plane - xi[m.axis] < support
-                                {
-                                    // The images of the fluid near the plane: the originals
+                                let mirrors = &periodicity.mirrors;
+                                for image in mirrors.images_near(&xi, support) {
+                                    // The images of the fluid near the planes: the originals
                                     // around the reflection of x_i (self-image included).
-                                    grid.for_each_candidate(&m.reflect(&xi), |j| {
-                                        let r =
-                                            periodicity.difference(&xi, &m.reflect(&positions[j]));
+                                    grid.for_each_candidate(&mirrors.reflect(image, &xi), |j| {
+                                        let r = periodicity.difference(
+                                            &xi,
+                                            &mirrors.reflect(image, &positions[j]),
+                                        );
                                         let r2 = r.norm_squared();
                                         if r2 < support2 && r2 > coincident2 {
-                                            region.push(&pair, j as u32, r, r2, true);
+                                            region.push(&pair, j as u32, r, r2, image);
                                         }
                                     });
                                 }
@@ -650,7 +739,7 @@ impl<const D: usize> NeighbourList<D> {
                 chunk.capacity = with_margin(chunk.found);
             }
         }
-        self.mirror = periodicity.mirror;
+        self.mirrors = periodicity.mirrors;
         self.start.clear();
         self.wall_start.clear();
         self.end.clear();
@@ -709,16 +798,16 @@ impl<const D: usize> NeighbourList<D> {
     /// itself, or its reflection for a mirror image.
     #[inline]
     pub fn seen_velocity(&self, k: usize, v: &Vector<D>) -> Vector<D> {
-        match self.mirror {
-            Some(m) if self.image[k] => m.reflect_vector(v),
-            _ => *v,
+        match self.image[k] {
+            0 => *v,
+            image => self.mirrors.reflect_vector(image, v),
         }
     }
 
     /// Whether fluid pair `k` of particle `i` is `i`'s own mirror image.
     #[inline]
     pub fn is_self_image(&self, i: usize, k: usize) -> bool {
-        self.image[k] && self.index[k] as usize == i
+        self.image[k] != 0 && self.index[k] as usize == i
     }
 }
 
@@ -753,9 +842,10 @@ mod tests {
     fn grid_finds_exactly_the_brute_force_neighbours() {
         let positions = scattered(600);
         let kernel = Wendland::<2>::new(0.1);
-        for periodicity in
-            [Periodicity::default(), Periodicity { axes: [Some((0.0, 3.0)), None], mirror: None }]
-        {
+        for periodicity in [
+            Periodicity::default(),
+            Periodicity { axes: [Some((0.0, 3.0)), None], mirrors: Mirrors::default() },
+        ] {
             let grid = CellGrid::build(&positions, 0..600, kernel.support(), &periodicity).unwrap();
             let list = NeighbourList::build(&positions, 600, &[&grid], &kernel, 0.01, &periodicity);
             for i in 0..600 {
@@ -788,7 +878,8 @@ mod tests {
             Vector::<3>::new(5.0, 5.0, 5.0),
             Vector::<3>::new(1.0, 1.6, 1.2),
         ];
-        let y_periodic = Periodicity { axes: [None, Some((0.0, 1.5)), None], mirror: None };
+        let y_periodic =
+            Periodicity { axes: [None, Some((0.0, 1.5)), None], mirrors: Mirrors::default() };
         for periodicity in [Periodicity::default(), y_periodic] {
             let grid = CellGrid::build(&positions, 0..800, 0.3, &periodicity).unwrap();
             for x in positions.iter().chain(&outside) {
@@ -888,49 +979,80 @@ mod tests {
     #[test]
     fn short_periodic_axis_is_refused() {
         let positions = scattered(10);
-        let p = Periodicity { axes: [Some((0.0, 0.5)), None], mirror: None };
+        let p = Periodicity { axes: [Some((0.0, 0.5)), None], mirrors: Mirrors::default() };
         assert!(CellGrid::build(&positions, 0..10, 0.2, &p).is_err());
+    }
+
+    /// The brute-force neighbours of `positions[i]` among the originals and their images.
+    fn brute_force_with_images(
+        positions: &[Vector<2>],
+        i: usize,
+        mirrors: &Mirrors,
+        support: f64,
+    ) -> Vec<(usize, u8)> {
+        let mut expected = Vec::new();
+        for (j, x) in positions.iter().enumerate() {
+            for image in 0u8..4 {
+                if image != 0 && mirrors.flipped_axes(image).count() != image.count_ones() as usize
+                {
+                    continue; // a plane the mirrors do not have
+                }
+                let xj = mirrors.reflect(image, x);
+                let r = (positions[i] - xj).norm();
+                if r < support && (image != 0 || j != i) && r > 1e-6 * support {
+                    expected.push((j, image));
+                }
+            }
+        }
+        expected.sort();
+        expected
     }
 
     #[test]
     fn mirror_images_are_the_neighbours_of_the_reflected_cloud() {
-        // Particles below the plane y = 2; the list with the mirror must hold exactly the
-        // brute-force neighbours among originals and their reflections.
-        let positions: Vec<Vector<2>> =
-            scattered(500).into_iter().filter(|x| x[1] < 2.0 - 1e-6).collect();
-        let n = positions.len();
+        // Particles below the plane y = 2 (a half domain), then also left of x = 2.5 (a
+        // quarter domain with a corner): the list must hold exactly the brute-force neighbours
+        // among the originals and their reflections in each plane and in both.
         let kernel = Wendland::<2>::new(0.1);
-        let mirror = Mirror { axis: 1, plane: 2.0 };
-        let p = Periodicity { mirror: Some(mirror), ..Default::default() };
-        let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
-        let list = NeighbourList::build(&positions, n, &[&grid], &kernel, 0.01, &p);
-        let mut images_seen = 0;
-        for i in 0..n {
-            let mut found: Vec<(usize, bool)> =
-                list.pairs(i).map(|k| (list.index[k] as usize, list.image[k])).collect();
-            found.sort_by_key(|&(j, image)| (j, image));
-            let mut expected: Vec<(usize, bool)> = Vec::new();
-            for (j, x) in positions.iter().enumerate() {
-                if j != i && (positions[i] - x).norm() < kernel.support() {
-                    expected.push((j, false));
-                }
-                if (positions[i] - mirror.reflect(x)).norm() < kernel.support() {
-                    expected.push((j, true));
+        let mut half = Mirrors::default();
+        half.add(Mirror { axis: 1, plane: 2.0 }).unwrap();
+        let mut quarter = half;
+        quarter.add(Mirror { axis: 0, plane: 2.5 }).unwrap();
+        assert!(quarter.add(Mirror { axis: 0, plane: 1.0 }).is_err(), "one plane per axis");
+        for (mirrors, corner_images) in [(half, false), (quarter, true)] {
+            let positions: Vec<Vector<2>> = scattered(3000)
+                .into_iter()
+                .filter(|x| mirrors.planes().all(|m| x[m.axis] < m.plane - 1e-6))
+                .collect();
+            let n = positions.len();
+            let p = Periodicity { mirrors, ..Default::default() };
+            let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
+            let list = NeighbourList::build(&positions, n, &[&grid], &kernel, 0.01, &p);
+            let mut seen = [0usize; 4];
+            for i in 0..n {
+                let mut found: Vec<(usize, u8)> =
+                    list.pairs(i).map(|k| (list.index[k] as usize, list.image[k])).collect();
+                found.sort();
+                let expected = brute_force_with_images(&positions, i, &mirrors, kernel.support());
+                assert_eq!(found, expected, "particle {i}");
+                for k in list.pairs(i) {
+                    let j = list.index[k] as usize;
+                    let xj = mirrors.reflect(list.image[k], &positions[j]);
+                    assert!((list.offset[k] - (positions[i] - xj)).norm() < 1e-12);
+                    seen[list.image[k] as usize] += 1;
                 }
             }
-            expected.sort_by_key(|&(j, image)| (j, image));
-            assert_eq!(found, expected, "particle {i}");
-            for k in list.pairs(i) {
-                let j = list.index[k] as usize;
-                let xj = if list.image[k] { mirror.reflect(&positions[j]) } else { positions[j] };
-                assert!((list.offset[k] - (positions[i] - xj)).norm() < 1e-12);
+            assert!(seen[1] > 50, "the test must exercise images: {seen:?}");
+            assert_eq!(seen[3] > 0, corner_images, "corner images: {seen:?}");
+            // A reflected velocity flips the normal component of each of its planes only.
+            let k = (0..list.len()).flat_map(|i| list.pairs(i)).find(|&k| list.image[k] == 1);
+            let v = list.seen_velocity(k.unwrap(), &Vector::<2>::new(1.0, 2.0));
+            assert_eq!(v, Vector::<2>::new(1.0, -2.0));
+            if corner_images {
+                let k = (0..list.len()).flat_map(|i| list.pairs(i)).find(|&k| list.image[k] == 3);
+                let v = list.seen_velocity(k.unwrap(), &Vector::<2>::new(1.0, 2.0));
+                assert_eq!(v, Vector::<2>::new(-1.0, -2.0));
             }
-            images_seen += found.iter().filter(|f| f.1).count();
         }
-        assert!(images_seen > 50, "the test must exercise images: {images_seen}");
-        // A reflected velocity flips its normal component only.
-        let k = (0..list.len()).flat_map(|i| list.pairs(i)).find(|&k| list.image[k]).unwrap();
-        let v = list.seen_velocity(k, &Vector::<2>::new(1.0, 2.0));
-        assert_eq!(v, Vector::<2>::new(1.0, -2.0));
     }
 }

@@ -74,10 +74,7 @@ pub fn separate_close_pairs<const D: usize>(
             let mut touched = false;
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                let xj = match periodicity.mirror {
-                    Some(m) if list.image[k] => m.reflect(&positions[j]),
-                    _ => positions[j],
-                };
+                let xj = periodicity.mirrors.reflect(list.image[k], &positions[j]);
                 let vj = list.seen_velocity(k, &velocities[j]);
                 let r = periodicity.difference(&positions[i], &xj);
                 let distance = r.norm();
@@ -160,7 +157,7 @@ mod tests {
         ];
         let momentum: Vector<2> = velocities.iter().sum();
         let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity { axes: [None, None], mirror: None };
+        let p = Periodicity { axes: [None, None], mirrors: Default::default() };
         let grid = CellGrid::build(&positions, 0..3, kernel.support(), &p).unwrap();
         let list = NeighbourList::build(&positions, 3, &[&grid], &kernel, r0 * r0, &p);
         let moved = separate_close_pairs(&list, &p, &mut positions, &mut velocities, r0);

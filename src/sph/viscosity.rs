@@ -196,10 +196,13 @@ pub fn solve<const D: usize>(
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
                 let weight = scale * list.laplacian[k] * pair_viscosity(i, j);
-                match list.mirror {
-                    // `v_i - R v_i` has only the normal component, twice.
-                    Some(m) if list.is_self_image(i, k) => diagonal[m.axis] += 2.0 * weight,
-                    _ => diagonal += Vector::<D>::repeat(weight),
+                if list.is_self_image(i, k) {
+                    // `v_i - R v_i` has only the components normal to its planes, twice.
+                    for axis in list.mirrors.flipped_axes(list.image[k]) {
+                        diagonal[axis] += 2.0 * weight;
+                    }
+                } else {
+                    diagonal += Vector::<D>::repeat(weight);
                 }
             }
             let mut rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;

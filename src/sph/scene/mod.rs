@@ -351,7 +351,8 @@ impl<const D: usize> Scene<D> {
     }
 
     /// Makes the plane `x[axis] = plane` a symmetry plane with the fluid below it
-    /// ([`crate::sph::neighbours::Mirror`]). Walls that cross the plane must be built on both
+    /// ([`crate::sph::neighbours::Mirror`]); a second call on another axis makes a quarter
+    /// domain ([`crate::sph::neighbours::Mirrors`]). Walls that cross the plane must be built on both
     /// sides of it, as the full domain has them: their far side is what the images see.
     pub fn set_mirror(&mut self, axis: usize, plane: f64) -> Result<()> {
         if axis >= D {
@@ -369,8 +370,7 @@ impl<const D: usize> Scene<D> {
                 x.as_slice()
             )));
         }
-        self.periodicity.mirror = Some(crate::sph::neighbours::Mirror { axis, plane });
-        Ok(())
+        self.periodicity.mirrors.add(crate::sph::neighbours::Mirror { axis, plane })
     }
 
     /// Number of fluid particles so far.

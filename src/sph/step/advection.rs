@@ -125,7 +125,7 @@ impl<const D: usize> Simulation<D> {
             dt,
             self.scene.spacing,
         );
-        if periodicity.mirror.is_some() {
+        if !periodicity.mirrors.is_empty() {
             positions.par_iter_mut().zip(velocities.par_iter_mut()).for_each(|(x, v)| {
                 periodicity.reflect_back(x, v);
             });
