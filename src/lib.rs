@@ -23,6 +23,7 @@ pub mod fracture;
 pub mod lbox;
 pub mod mix;
 pub mod persist;
+pub mod slump;
 pub mod sph;
 
 pub use error::{Error, Result};

@@ -175,6 +175,11 @@ pub const REGISTRY: &[Registered] = &[
         table: table_rows::<crate::lbox::LboxApparatus>,
     },
     Registered {
+        name: crate::slump::SlumpApparatus::NAME,
+        description: "Slump-flow test of EN 12350-8 and J-ring of EN 12350-12 (thesis §2.10)",
+        table: table_rows::<crate::slump::SlumpApparatus>,
+    },
+    Registered {
         name: crate::dam_break::DamBreak::NAME,
         description: "Dam break of a fluid column (Martin & Moyce 1952), the verification surge",
         table: table_rows::<crate::dam_break::DamBreak>,

@@ -19,57 +19,8 @@ use scc::lbox::validation::{self, AggregateClassReport, MixRun};
 use scc::lbox::vtk;
 use scc::lbox::{Lbox, LboxApparatus};
 
-use crate::output::{CliResult, parse_quantity, print_json};
-
-const LENGTH: &[(&str, f64)] = &[("m", 1.0), ("cm", 1e-2), ("mm", 1e-3)];
-const TIME: &[(&str, f64)] = &[("s", 1.0), ("ms", 1e-3)];
-const STRESS: &[(&str, f64)] = &[("Pa", 1.0), ("kPa", 1e3)];
-const VISCOSITY: &[(&str, f64)] = &[("Pa.s", 1.0), ("Pas", 1.0), ("Pa s", 1.0)];
-const DENSITY: &[(&str, f64)] = &[("kg/m3", 1.0), ("kg/m^3", 1.0)];
-const FRICTION: &[(&str, f64)] = &[("N.s/m", 1.0), ("Ns/m", 1.0)];
-
-/// A quantity that must be finite and > 0.
-fn positive(s: &str, units: &[(&str, f64)]) -> Result<f64, String> {
-    let v = parse_quantity(s, units)?;
-    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("must be positive, got {s}")) }
-}
-/// A quantity that must be finite and >= 0.
-fn non_negative(s: &str, units: &[(&str, f64)]) -> Result<f64, String> {
-    let v = parse_quantity(s, units)?;
-    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(format!("must not be negative, got {s}")) }
-}
-fn spacing(s: &str) -> Result<f64, String> {
-    positive(s, LENGTH)
-}
-fn time_positive(s: &str) -> Result<f64, String> {
-    positive(s, TIME)
-}
-fn time_non_negative(s: &str) -> Result<f64, String> {
-    non_negative(s, TIME)
-}
-fn stress(s: &str) -> Result<f64, String> {
-    non_negative(s, STRESS)
-}
-fn viscosity(s: &str) -> Result<f64, String> {
-    positive(s, VISCOSITY)
-}
-fn density(s: &str) -> Result<f64, String> {
-    positive(s, DENSITY)
-}
-fn friction(s: &str) -> Result<f64, String> {
-    non_negative(s, FRICTION)
-}
-fn regularisation(s: &str) -> Result<f64, String> {
-    positive(s, TIME)
-}
-fn bars(s: &str) -> Result<BarLayout, String> {
-    let n: i64 = s.trim().parse().map_err(|_| format!("'{s}' is not 0, 2 or 3"))?;
-    BarLayout::from_count(n).map_err(|e| e.message().to_string())
-}
-fn dimension(s: &str) -> Result<Dimension, String> {
-    let n: i64 = s.trim().parse().map_err(|_| format!("must be 2 or 3, got {s}"))?;
-    Dimension::from_count(n).map_err(|e| e.message().to_string())
-}
+use crate::output::{CliResult, print_json};
+use crate::quantities::*;
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Source {

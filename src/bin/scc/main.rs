@@ -9,6 +9,8 @@ mod fracture;
 mod lbox;
 mod mix;
 mod output;
+mod quantities;
+mod slump;
 
 #[derive(Parser)]
 #[command(name = "scc", version, about = "Self-compacting concrete: mix design, fracture, L-box flow", long_about = None)]
@@ -31,6 +33,9 @@ enum Command {
     /// L-box flow simulation, validation against the laboratory, aggregates (thesis Ch. 7).
     #[command(subcommand)]
     Lbox(lbox::LboxCommand),
+    /// Slump-flow and J-ring tests simulated (EN 12350-8, -12; thesis §2.10).
+    #[command(subcommand)]
+    Slump(slump::SlumpCommand),
     /// The test apparatus served, each with its settings (defaults) and outputs: the names
     /// the FMU, the CSV and JSON columns and the C structs use.
     Apparatus {
@@ -105,6 +110,7 @@ fn main() -> ExitCode {
         Command::Mix(cmd) => mix::run(cmd, cli.json),
         Command::Fracture(cmd) => fracture::run(cmd, cli.json),
         Command::Lbox(cmd) => lbox::run(cmd, cli.json),
+        Command::Slump(cmd) => slump::run(cmd, cli.json),
         Command::Apparatus { name } => apparatus(name, cli.json),
     };
     match result {

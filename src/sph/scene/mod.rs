@@ -170,6 +170,26 @@ impl<const D: usize> Scene<D> {
         self.fluid_velocities.push(velocity);
     }
 
+    /// Adds one wall particle of `body` at `position`; `normal` points into the fluid and
+    /// `depth` is the particle's distance behind the wetted surface (a shape the boxes and
+    /// cylinders do not make: the slump cone).
+    pub fn wall_particle(
+        &mut self,
+        body: BodyId,
+        position: Vector<D>,
+        normal: Vector<D>,
+        depth: f64,
+    ) -> Result<()> {
+        self.body_exists(body)?;
+        check::positive("wall particle depth", depth)?;
+        let length = normal.norm();
+        if !(length > 0.0 && length.is_finite()) {
+            return Err(Error::InvalidArgument("a wall normal must be a non-zero vector".into()));
+        }
+        self.walls.push(WallParticle { position, body: body as u16, normal: normal / length, depth });
+        Ok(())
+    }
+
     /// Walls of thickness `layers * r0` around the box `[inner_min, inner_max]`; with
     /// `open_top` the top (last axis) is left open and the side walls end at `inner_max`.
     pub fn container(
