@@ -19,7 +19,7 @@ export SCC_CBINDGEN := $(CBINDGEN)
 
 .PHONY: all build header demo test test-rust test-c test-c-sanitize test-python test-importer lint fmu \
 	bench clean \
-	validate-fmu memcheck-python libclang bare-clone
+	validate-fmu validate-slump memcheck-python libclang bare-clone
 
 all: build
 
@@ -102,12 +102,25 @@ test-python: fmu $(VENV)/.installed $(CBINDGEN)
 ## The two FMU archives (FMI 2.0 and 3.0 Co-Simulation), checked against the binary.
 FMU2 := fmu/SccLBox.fmu
 FMU3 := fmu/SccLBox-fmi3.fmu
+SLUMP_FMU2 := fmu/SccSlumpFlow.fmu
+SLUMP_FMU3 := fmu/SccSlumpFlow-fmi3.fmu
 export SCC_FMU2 := $(CURDIR)/$(FMU2)
 export SCC_FMU3 := $(CURDIR)/$(FMU3)
+export SCC_SLUMP_FMU2 := $(CURDIR)/$(SLUMP_FMU2)
+export SCC_SLUMP_FMU3 := $(CURDIR)/$(SLUMP_FMU3)
 
 fmu: build
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi2.xml --binary $(LIB) --out $(FMU2)
 	$(RELEASE)/scc-fmu --xml modelDescription/fmi3.xml --binary $(LIB) --out $(FMU3)
+	$(RELEASE)/scc-fmu --xml modelDescription/SccSlumpFlow-fmi2.xml --binary $(LIB) --out $(SLUMP_FMU2)
+	$(RELEASE)/scc-fmu --xml modelDescription/SccSlumpFlow-fmi3.xml --binary $(LIB) --out $(SLUMP_FMU3)
+
+## The prediction chain for the six C mixes, through the FMUs with fmpy: (tau_y, eta) fitted
+## from each mix's slump test (scc_rheology_from_slump_flow), then the L-box at its defaults
+## to rest and the J-ring, beside Table 5.4 (tools/slump_validate.py; docs/validation/).
+## About 40 min on 2 cores.
+validate-slump: fmu $(VENV)/.installed
+	$(VPY) tools/slump_validate.py
 
 ## The FMU against the six C mixes at validation resolution (3D, 12.5 mm, both yield stresses):
 ## writes docs/fmu-validation.md, .csv and .svg. Long: about an hour on 2 cores.
@@ -135,7 +148,7 @@ IMPORTER := target/importer/release/scc-fmu-importer
 test-importer: fmu libclang
 	cd tests/importer && $(CARGO) fmt --check && \
 		$(CARGO) build --release --locked --target-dir $(CURDIR)/target/importer
-	$(IMPORTER) $(FMU2) $(FMU3)
+	$(IMPORTER) $(FMU2) $(FMU3) $(SLUMP_FMU2) $(SLUMP_FMU3)
 
 ## libclang for the importer's bindgen build: found, or installed with apt-get as root (one line
 ## says so first); anyone else is told what to install.

@@ -720,6 +720,14 @@ typedef struct SccChartPoint {
   double viscosity;
 } SccChartPoint;
 
+/**
+ * A Bingham rheology: yield stress (Pa) and plastic viscosity (Pa s).
+ */
+typedef struct SccRheology {
+  double yield_stress;
+  double plastic_viscosity;
+} SccRheology;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -1091,6 +1099,21 @@ enum SccStatus scc_yield_stress_from_slump(double spread,
                                            double density,
                                            double cone_volume,
                                            double *tau_y);
+
+/**
+ * Fits the yield stress and plastic viscosity so that the simulated slump-flow test
+ * (EN 12350-8, the library's defaults: 10 mm quarter domain, cone lifted in 2 s, the steel
+ * wall law) gives the measured final `spread` (m, mean of two diameters) and `t500` (s) for
+ * a mix of `density` (kg/m^3). Interpolates the library's response surface
+ * (`slump::fit`): milliseconds. SCC_INVALID_ARGUMENT for a non-finite or non-positive input
+ * or a NULL `out`; SCC_OUT_OF_RANGE for a spread of 500 mm or less (no t500) or a test no
+ * rheology of the surface reproduces (the message says what it spans). `out` is written
+ * only on success.
+ */
+enum SccStatus scc_rheology_from_slump_flow(double spread,
+                                            double t500,
+                                            double density,
+                                            struct SccRheology *out);
 
 #ifdef __cplusplus
 }  // extern "C"

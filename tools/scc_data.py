@@ -15,9 +15,16 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"
 LIB = pathlib.Path(os.environ.get("SCC_LIB", ROOT / "target" / "release" / "libscc.so"))
 FMU2 = pathlib.Path(os.environ.get("SCC_FMU2", ROOT / "fmu" / "SccLBox.fmu"))
+SLUMP_FMU2 = pathlib.Path(os.environ.get("SCC_SLUMP_FMU2", ROOT / "fmu" / "SccSlumpFlow.fmu"))
 
 # The outputs a run reports, by their FMU names.
 OUTPUTS = ["flow_front", "H1", "H2", "H2_H1", "t200", "t400", "flow_stopped", "volume_error"]
+SLUMP_OUTPUTS = ["spread", "t500", "blocking_step", "flow_stopped", "volume_error",
+                 "diameter_x", "diameter_y", "centre_height", "spilled_fraction"]
+
+
+class SccRheology(ctypes.Structure):
+    _fields_ = [("yield_stress", ctypes.c_double), ("plastic_viscosity", ctypes.c_double)]
 
 # Where a yield stress comes from: the slump spread (Roussel & Coussot) or Table 7.1.
 YIELD_SOURCES = ("slump", "table")
@@ -35,7 +42,19 @@ def load_libscc(path=LIB):
     lib.scc_yield_stress_from_slump.argtypes = [
         ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.POINTER(ctypes.c_double)]
     lib.scc_yield_stress_from_slump.restype = ctypes.c_int
+    lib.scc_rheology_from_slump_flow.argtypes = [
+        ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.POINTER(SccRheology)]
+    lib.scc_rheology_from_slump_flow.restype = ctypes.c_int
     return lib
+
+
+def rheology_from_slump_flow(lib, spread_m, t500_s, density):
+    """(tau_y Pa, eta Pa s) fitted to one slump-flow test (scc_rheology_from_slump_flow)."""
+    out = SccRheology()
+    status = lib.scc_rheology_from_slump_flow(spread_m, t500_s, density, ctypes.byref(out))
+    if status != 0:
+        raise RuntimeError(f"scc_rheology_from_slump_flow: {lib.scc_last_error().decode()}")
+    return out.yield_stress, out.plastic_viscosity
 
 
 def yield_stress_from_slump(lib, spread_m, density):
@@ -60,7 +79,7 @@ def mix_inputs(lib, row, source="slump"):
             "density": density}
 
 
-def simulate(inputs, end_time, interval=0.1, progress=None, fmu=FMU2):
+def simulate(inputs, end_time, interval=0.1, progress=None, fmu=FMU2, outputs=OUTPUTS):
     """Runs the FMU through fmpy until the flow has stopped or `end_time` is reached.
 
     `progress(time, outputs, wall_s)` is called after every communication step. Returns the
@@ -83,8 +102,8 @@ def simulate(inputs, end_time, interval=0.1, progress=None, fmu=FMU2):
         return not bool(last["flow_stopped"])
 
     simulate_fmu(str(fmu), stop_time=end_time, output_interval=interval, start_values=inputs,
-                 output=OUTPUTS, step_finished=step_finished)
-    result = {name: float(last[name]) for name in OUTPUTS if name != "flow_stopped"}
+                 output=outputs, step_finished=step_finished)
+    result = {name: float(last[name]) for name in outputs if name != "flow_stopped"}
     result["flow_stopped"] = bool(last["flow_stopped"])
     result["time"] = float(last["time"])
     names = [c[0] for c in recorded[0].cols]

@@ -16,6 +16,7 @@ use crate::Error;
 pub mod fracture;
 pub mod lbox;
 pub mod mix;
+pub mod rheology;
 
 /// Status returned by every fallible libscc function.
 #[allow(non_camel_case_types)]

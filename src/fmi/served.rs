@@ -8,11 +8,14 @@
 use super::apparatus_model::ApparatusFmu;
 use super::model::CoSimModel;
 use crate::lbox::LboxApparatus;
+use crate::slump::SlumpApparatus;
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
 /// `modelIdentifier` of the L-box FMU (fmu.md).
 pub const MODEL_IDENTIFIER: &str = "SccLBox";
+/// `modelIdentifier` of the slump-flow FMU (fmu.md "The slump-flow FMU").
+pub const SLUMP_MODEL_IDENTIFIER: &str = "SccSlumpFlow";
 
 /// A model the library can instantiate, and what its modelDescription says of it.
 pub struct ServedModel {
@@ -29,20 +32,42 @@ pub struct ServedModel {
 }
 
 /// Every model served.
-pub const SERVED: &[ServedModel] = &[ServedModel {
-    identifier: MODEL_IDENTIFIER,
-    apparatus: "lbox",
-    description: "SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, Ch. 7), \
-                  with the gate lifted over a finite time",
-    default_experiment: (0.0, 5.0, 0.05),
-    factory: ApparatusFmu::<LboxApparatus>::factory,
-}];
+pub const SERVED: &[ServedModel] = &[
+    ServedModel {
+        identifier: MODEL_IDENTIFIER,
+        apparatus: "lbox",
+        description: "SPH simulation of the L-box test of self-compacting concrete (AL-Rubaye, \
+                      Ch. 7), with the gate lifted over a finite time",
+        default_experiment: (0.0, 5.0, 0.05),
+        factory: ApparatusFmu::<LboxApparatus>::factory,
+    },
+    ServedModel {
+        identifier: SLUMP_MODEL_IDENTIFIER,
+        apparatus: "slump-flow",
+        description: "SPH simulation of the slump-flow test (EN 12350-8) and the J-ring \
+                      (EN 12350-12) of self-compacting concrete, with the cone lifted over a \
+                      finite time",
+        default_experiment: (0.0, 10.0, 0.1),
+        factory: ApparatusFmu::<SlumpApparatus>::factory,
+    },
+];
 
 /// Token of the exact test model (unit tests only).
 #[cfg(test)]
 pub const TEST_TOKEN: &str = "{00000000-0000-4000-8000-00000000dec0}";
 
 impl ServedModel {
+    /// The model-description source of FMI `version` (2 or 3) under `modelDescription/`:
+    /// `fmi2.xml`, `fmi3.xml` for the L-box (the first served model), `<identifier>-fmi2.xml`
+    /// for the others.
+    pub fn xml_file(&self, version: u32) -> String {
+        if self.identifier == MODEL_IDENTIFIER {
+            format!("fmi{version}.xml")
+        } else {
+            format!("{}-fmi{version}.xml", self.identifier)
+        }
+    }
+
     /// Instantiation token (FMI 2 GUID), with braces, as in modelDescription.xml: a digest of
     /// the model's identifier and variable table (names, value references, types,
     /// causalities, units), so it changes by itself whenever the variables do and an archive

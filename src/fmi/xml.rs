@@ -270,7 +270,8 @@ mod tests {
     fn the_committed_model_descriptions_are_the_tables_output() {
         let categories: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
         for model in served::SERVED {
-            for (version, file) in [(FmiVersion::Two, "fmi2.xml"), (FmiVersion::Three, "fmi3.xml")]
+            for (version, file) in
+                [(FmiVersion::Two, model.xml_file(2)), (FmiVersion::Three, model.xml_file(3))]
             {
                 let path = format!("{}/modelDescription/{file}", env!("CARGO_MANIFEST_DIR"));
                 let committed = std::fs::read_to_string(&path).unwrap();

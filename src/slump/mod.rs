@@ -7,9 +7,11 @@
 //! - [`scene`]: the SPH scene on the quarter domain with its two mirror planes;
 //! - [`measure`]: spread diameters, heights and the blocking step as the standards read them;
 //! - [`tables`]: the settings and outputs (the FMU's variables);
-//! - [`simulation`]: the [`SlumpApparatus`] and its run [`SlumpFlow`].
+//! - [`simulation`]: the [`SlumpApparatus`] and its run [`SlumpFlow`];
+//! - [`fit`]: (tau_y, eta) from a measured spread and t500.
 
 pub mod config;
+pub mod fit;
 pub mod geometry;
 pub mod measure;
 pub mod scene;

@@ -27,15 +27,15 @@
 
 use crate::Result;
 use crate::apparatus::Dimension;
+use crate::lbox::gate::{GateMotion, LiftProfile};
 use crate::lbox::scene::{gate_motion, navier_coefficient, point};
+use crate::slump::config::SlumpConfig;
+use crate::slump::geometry::*;
 use crate::sph::boundary::{Body, Motion, WallCondition};
 use crate::sph::rheology::Rheology;
 use crate::sph::scene::cases::WALL_LAYERS;
 use crate::sph::scene::{Fluid, Scene};
 use crate::sph::{Escape, Params, Vector};
-use crate::slump::config::SlumpConfig;
-use crate::slump::geometry::*;
-use crate::lbox::gate::{GateMotion, LiftProfile};
 
 /// Index of the cone body in every slump scene.
 pub const CONE_BODY: usize = 1;
@@ -143,7 +143,8 @@ pub fn build<const D: usize>(config: &SlumpConfig, r0: f64) -> Result<(Scene<D>,
     } else {
         WallCondition::FreeSlip
     };
-    let walls = scene.add_body(Body { name: "plate".into(), motion: Motion::Fixed, condition: steel })?;
+    let walls =
+        scene.add_body(Body { name: "plate".into(), motion: Motion::Fixed, condition: steel })?;
     let cone = scene.add_body(Body {
         name: "cone".into(),
         motion: gate_motion::<D>(cone_motion(config.cone_lift_time)?),

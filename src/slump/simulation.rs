@@ -16,7 +16,7 @@ use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// Simulated time between two measurements, s.
-pub const SAMPLE_INTERVAL: f64 = 0.01;
+const SAMPLE_INTERVAL: f64 = 0.01;
 
 /// One slump-flow (or J-ring) simulation.
 pub type SlumpFlow = Run<SlumpApparatus>;
@@ -221,7 +221,9 @@ impl Apparatus for SlumpApparatus {
         if dynamic.arrivals.distances != self.arrivals.distances
             || dynamic.arrivals.times.len() != dynamic.arrivals.distances.len()
         {
-            return Err(Error::InvalidArgument("slump state: the t500 watch is inconsistent".into()));
+            return Err(Error::InvalidArgument(
+                "slump state: the t500 watch is inconsistent".into(),
+            ));
         }
         self.arrivals = dynamic.arrivals;
         self.stop = dynamic.stop;
@@ -279,8 +281,12 @@ impl Run<SlumpApparatus> {
         plastic_viscosity: f64,
         cone_lift_time: f64,
     ) -> Result<()> {
-        let config =
-            SlumpConfig { yield_stress, plastic_viscosity, cone_lift_time, ..self.config().clone() };
+        let config = SlumpConfig {
+            yield_stress,
+            plastic_viscosity,
+            cone_lift_time,
+            ..self.config().clone()
+        };
         self.set_config(config)
     }
 }

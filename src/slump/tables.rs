@@ -49,29 +49,29 @@ pub const SETTINGS: &[Setting<SlumpConfig>] = &[
         get: |c| Value::Real(c.spacing),
         set: |c, v| real(v, "particle_spacing", &mut c.spacing)),
     setting!("j_ring", 12, Boolean, Parameter, "",
-        "false: slump flow (EN 12350-8); true: J-ring (EN 12350-12)",
-        get: |c| Value::Boolean(c.j_ring),
-        set: |c, v| {
-            c.j_ring = v.boolean("j_ring")?;
-            Ok(())
-        }),
+    "false: slump flow (EN 12350-8); true: J-ring (EN 12350-12)",
+    get: |c| Value::Boolean(c.j_ring),
+    set: |c, v| {
+        c.j_ring = v.boolean("j_ring")?;
+        Ok(())
+    }),
     setting!("seed", 13, Integer, Parameter, "", "Seed of any random placement",
-        get: |c| Value::Integer(c.seed as i32),
-        set: |c, v| {
-            let seed = v.integer("seed")?;
-            if seed < 0 {
-                return Err(Error::InvalidArgument(format!("seed must not be negative, got {seed}")));
-            }
-            c.seed = seed as u64;
-            Ok(())
-        }),
+    get: |c| Value::Integer(c.seed as i32),
+    set: |c, v| {
+        let seed = v.integer("seed")?;
+        if seed < 0 {
+            return Err(Error::InvalidArgument(format!("seed must not be negative, got {seed}")));
+        }
+        c.seed = seed as u64;
+        Ok(())
+    }),
     setting!("dimension", 14, Integer, Parameter, "",
-        "3: the test (quarter domain); 2: a plane slice through the axis, for quick checks",
-        get: |c| Value::Integer(c.dimension.count() as i32),
-        set: |c, v| {
-            c.dimension = Dimension::from_count(v.integer("dimension")? as i64)?;
-            Ok(())
-        }),
+    "3: the test (quarter domain); 2: a plane slice through the axis, for quick checks",
+    get: |c| Value::Integer(c.dimension.count() as i32),
+    set: |c, v| {
+        c.dimension = Dimension::from_count(v.integer("dimension")? as i64)?;
+        Ok(())
+    }),
     setting!("wall_friction", 15, Real, Parameter, "N.s/m",
         "Kinematic friction coefficient mix/steel c_f",
         get: |c| Value::Real(c.wall_friction),
@@ -100,34 +100,87 @@ macro_rules! output {
 /// The time and the outputs, in the order of the CSV columns.
 pub const OUTPUTS: &[Output<SlumpObservation>] = &[
     Output::time(|o| Value::Real(o.time)),
-    output!("spread", 20, Real, Continuous, "m",
+    output!(
+        "spread",
+        20,
+        Real,
+        Continuous,
+        "m",
         "Mean of two perpendicular spread diameters (SF, or SF_J with the ring)",
-        |o| Value::Real(o.spread)),
-    output!("t500", 21, Real, Discrete, "s",
+        |o| Value::Real(o.spread)
+    ),
+    output!(
+        "t500",
+        21,
+        Real,
+        Discrete,
+        "s",
         "Time from the start of the lift to a 500 mm spread (t500 or t500J); -1 until reached",
-        |o| Value::Real(o.t500)),
-    output!("flow_stopped", 22, Boolean, Discrete, "", "True once the flow has come to rest",
-        |o| Value::Boolean(o.flow_stopped)),
-    output!("blocking_step", 23, Real, Continuous, "m",
+        |o| Value::Real(o.t500)
+    ),
+    output!(
+        "flow_stopped",
+        22,
+        Boolean,
+        Discrete,
+        "",
+        "True once the flow has come to rest",
+        |o| Value::Boolean(o.flow_stopped)
+    ),
+    output!(
+        "blocking_step",
+        23,
+        Real,
+        Continuous,
+        "m",
         "J-ring blocking step PJ (Eq. 2.3); 0 without the ring",
-        |o| Value::Real(o.blocking_step)),
-    output!("volume_error", 24, Real, Continuous, "",
+        |o| Value::Real(o.blocking_step)
+    ),
+    output!(
+        "volume_error",
+        24,
+        Real,
+        Continuous,
+        "",
         "Relative change of fluid volume since release (health)",
-        |o| Value::Real(o.volume_error)),
-    output!("diameter_x", 25, Real, Continuous, "m", "Spread diameter along x",
-        |o| Value::Real(o.diameter_x)),
-    output!("diameter_y", 26, Real, Continuous, "m", "Spread diameter along y",
-        |o| Value::Real(o.diameter_y)),
-    output!("centre_height", 27, Real, Continuous, "m", "Height of the concrete at the centre",
-        |o| Value::Real(o.centre_height)),
-    output!("kinetic_energy", 28, Real, Continuous, "J", "Kinetic energy of the sample",
-        |o| Value::Real(o.kinetic_energy)),
-    output!("spilled_fraction", 29, Real, Continuous, "",
+        |o| Value::Real(o.volume_error)
+    ),
+    output!("diameter_x", 25, Real, Continuous, "m", "Spread diameter along x", |o| Value::Real(
+        o.diameter_x
+    )),
+    output!("diameter_y", 26, Real, Continuous, "m", "Spread diameter along y", |o| Value::Real(
+        o.diameter_y
+    )),
+    output!(
+        "centre_height",
+        27,
+        Real,
+        Continuous,
+        "m",
+        "Height of the concrete at the centre",
+        |o| Value::Real(o.centre_height)
+    ),
+    output!("kinetic_energy", 28, Real, Continuous, "J", "Kinetic energy of the sample", |o| {
+        Value::Real(o.kinetic_energy)
+    }),
+    output!(
+        "spilled_fraction",
+        29,
+        Real,
+        Continuous,
+        "",
         "Concrete run off the plate, as a fraction of the sample",
-        |o| Value::Real(o.spilled_fraction)),
-    output!("cone_lift_fraction", 30, Real, Continuous, "",
+        |o| Value::Real(o.spilled_fraction)
+    ),
+    output!(
+        "cone_lift_fraction",
+        30,
+        Real,
+        Continuous,
+        "",
         "How far the cone has risen, as a fraction of its height (1: clear)",
-        |o| Value::Real(o.cone_lift_fraction)),
+        |o| Value::Real(o.cone_lift_fraction)
+    ),
 ];
 
 #[cfg(test)]

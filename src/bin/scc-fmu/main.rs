@@ -43,7 +43,9 @@ struct Args {
 fn describe(dir: &std::path::Path) -> Result<(), String> {
     use scc::fmi::xml::{FmiVersion, model_description};
     for model in served::SERVED {
-        for (version, file) in [(FmiVersion::Two, "fmi2.xml"), (FmiVersion::Three, "fmi3.xml")] {
+        for (version, file) in
+            [(FmiVersion::Two, model.xml_file(2)), (FmiVersion::Three, model.xml_file(3))]
+        {
             let path = dir.join(file);
             std::fs::write(&path, model_description(model, version))
                 .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -53,7 +55,7 @@ fn describe(dir: &std::path::Path) -> Result<(), String> {
     Ok(())
 }
 
-fn documentation(desc: &description::ModelDescription) -> String {
+fn documentation(desc: &description::ModelDescription, model: &served::ServedModel) -> String {
     let mut rows = String::new();
     for v in &desc.variables {
         rows.push_str(&format!(
@@ -66,13 +68,14 @@ fn documentation(desc: &description::ModelDescription) -> String {
     }
     format!(
         "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{id}</title></head><body>\n\
-         <h1>{id}: SPH simulation of the L-box test of self-compacting concrete</h1>\n\
-         <p>FMI {ver} Co-Simulation. Inputs are gate-lift time, yield stress and plastic viscosity;\n\
-         changes take effect at the next communication point, so outputs read at t(k+1) reflect\n\
-         inputs set at t(k). Invalid values are refused with an error status and a logged message.</p>\n\
+         <h1>{id}</h1>\n<p>{about}.</p>\n\
+         <p>FMI {ver} Co-Simulation. Input changes take effect at the next communication point,\n\
+         so outputs read at t(k+1) reflect inputs set at t(k). Invalid values are refused with an\n\
+         error status and a logged message.</p>\n\
          <table border=\"1\"><tr><th>variable</th><th>causality</th><th>unit</th><th>start</th></tr>\n{rows}</table>\n\
-         <p>Built by libscc (Rust). Measurements follow docs/contracts/lbox.md.</p></body></html>\n",
+         <p>Built by libscc (Rust). The variables are those of docs/contracts/fmu.md.</p></body></html>\n",
         id = desc.model_identifier,
+        about = model.description.split_whitespace().collect::<Vec<_>>().join(" "),
         ver = desc.fmi_version
     )
 }
@@ -88,14 +91,14 @@ fn pack(args: &Args) -> Result<(), String> {
     let xml =
         std::fs::read_to_string(xml_path).map_err(|e| format!("{}: {e}", xml_path.display()))?;
     let desc = description::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-    let factory = served::find(&desc.token)
+    let served = served::model(&desc.token)
         .ok_or_else(|| format!("the library serves no model with token {}", desc.token))?;
-    let model = factory();
+    let model = (served.factory)();
     let categories: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
     let problems = description::check(
         &desc,
         &desc.token,
-        served::MODEL_IDENTIFIER,
+        served.identifier,
         model.variables(),
         model.arrays(),
         &categories,
@@ -120,11 +123,11 @@ fn pack(args: &Args) -> Result<(), String> {
     let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let docs = documentation(&desc);
+    let docs = documentation(&desc, served);
     let entries: [(String, &[u8], SimpleFileOptions); 3] = [
         ("modelDescription.xml".into(), xml.as_bytes(), deflate),
         (
-            format!("binaries/{platform}/{}.so", served::MODEL_IDENTIFIER),
+            format!("binaries/{platform}/{}.so", served.identifier),
             &binary,
             deflate.unix_permissions(0o755),
         ),

@@ -36,6 +36,9 @@ enum Command {
     /// Slump-flow and J-ring tests simulated (EN 12350-8, -12; thesis §2.10).
     #[command(subcommand)]
     Slump(slump::SlumpCommand),
+    /// Rheology identified from a test the user has (the slump flow).
+    #[command(subcommand)]
+    Rheology(slump::RheologyCommand),
     /// The test apparatus served, each with its settings (defaults) and outputs: the names
     /// the FMU, the CSV and JSON columns and the C structs use.
     Apparatus {
@@ -111,6 +114,7 @@ fn main() -> ExitCode {
         Command::Fracture(cmd) => fracture::run(cmd, cli.json),
         Command::Lbox(cmd) => lbox::run(cmd, cli.json),
         Command::Slump(cmd) => slump::run(cmd, cli.json),
+        Command::Rheology(cmd) => slump::rheology(cmd, cli.json),
         Command::Apparatus { name } => apparatus(name, cli.json),
     };
     match result {

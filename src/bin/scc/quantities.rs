@@ -54,4 +54,3 @@ pub fn dimension(s: &str) -> Result<Dimension, String> {
     let n: i64 = s.trim().parse().map_err(|_| format!("must be 2 or 3, got {s}"))?;
     Dimension::from_count(n).map_err(|e| e.message().to_string())
 }
-

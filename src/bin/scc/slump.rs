@@ -89,6 +89,53 @@ pub enum SlumpCommand {
         #[arg(long)]
         progress: bool,
     },
+    /// Compute the response surface the rheology fit interpolates: the slump simulated on a
+    /// grid of yield stress and plastic viscosity (data/computed/slump_surface.csv).
+    Surface {
+        #[command(flatten)]
+        args: SlumpArgs,
+        /// Yield stresses of the grid, Pa, comma-separated.
+        #[arg(long, value_delimiter = ',', required = true)]
+        yield_stresses: Vec<f64>,
+        /// Plastic viscosities of the grid, Pa s, comma-separated.
+        #[arg(long, value_delimiter = ',', required = true)]
+        viscosities: Vec<f64>,
+        /// The surface file to write; rows finished so far are kept in FILE.partial, and a
+        /// rerun with the same settings resumes from it.
+        #[arg(long)]
+        out: PathBuf,
+        /// Runs side by side [default: the cores of the machine].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run each slump to its full rest for the final spread, not only to t500 (what the
+        /// fit uses; several times longer).
+        #[arg(long)]
+        to_rest: bool,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum RheologyCommand {
+    /// Yield stress and plastic viscosity from one slump-flow test: the (tau_y, eta) whose
+    /// simulated slump gives the measured spread and t500.
+    Fit {
+        /// Final spread (mean of two diameters), e.g. 655mm.
+        #[arg(long, value_parser = spacing)]
+        spread: f64,
+        /// Time from the start of the lift to a 500 mm spread, e.g. 1.40s.
+        #[arg(long, value_parser = time_positive)]
+        t500: f64,
+        /// Mix density, kg/m^3.
+        #[arg(long, value_parser = density, default_value = "2310")]
+        density: f64,
+        /// Also simulate the slump with the fitted values (at --verify-spacing) and report
+        /// its spread and t500 beside the targets.
+        #[arg(long)]
+        verify: bool,
+        /// Spacing of the --verify simulation.
+        #[arg(long, value_parser = spacing, default_value = "10mm")]
+        verify_spacing: f64,
+    },
 }
 
 /// One line on stderr, rewritten as the run goes.
@@ -100,7 +147,11 @@ struct ProgressLine {
 
 impl ProgressLine {
     fn new(forced: bool) -> Self {
-        ProgressLine { enabled: forced || std::io::stderr().is_terminal(), start: Instant::now(), last: None }
+        ProgressLine {
+            enabled: forced || std::io::stderr().is_terminal(),
+            start: Instant::now(),
+            last: None,
+        }
     }
 
     fn show(&mut self, o: &SlumpObservation, end_time: f64) {
@@ -212,5 +263,274 @@ fn run_one(args: &SlumpArgs, csv: Option<PathBuf>, progress: bool, json: bool) -
 pub fn run(cmd: SlumpCommand, json: bool) -> CliResult {
     match cmd {
         SlumpCommand::Run { args, csv, progress } => run_one(&args, csv, progress, json),
+        SlumpCommand::Surface { args, yield_stresses, viscosities, out, jobs, to_rest } => {
+            surface(&args, &yield_stresses, &viscosities, &out, jobs, !to_rest)
+        }
     }
+}
+
+const SURFACE_HEADER: &str =
+    "yield_stress_pa,plastic_viscosity_pa_s,spread_m,t500_s,rest_time_s,volume_error,wall_s";
+
+/// The settings line of a surface file: what its rows depend on besides (tau_y, eta).
+fn surface_settings(c: &SlumpConfig) -> String {
+    format!(
+        "spacing {} m, cone lift {} s, wall friction {} N.s/m, slip yield stress {}, \
+         regularisation {} s, dimension {}, {}, end time {} s, stop at rest {}",
+        c.spacing,
+        c.cone_lift_time,
+        c.wall_friction,
+        c.wall_slip_yield_stress.map_or("= tau_y".to_string(), |v| format!("{v} Pa")),
+        c.regularisation,
+        c.dimension,
+        if c.symmetric { "quarter domain" } else { "whole plate" },
+        c.end_time,
+        c.stop_when_at_rest
+    )
+}
+
+fn surface(
+    args: &SlumpArgs,
+    taus: &[f64],
+    etas: &[f64],
+    out: &std::path::Path,
+    jobs: Option<usize>,
+    until_t500: bool,
+) -> CliResult {
+    let base = args.config();
+    if taus.iter().chain(etas).any(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err("grid values must be positive (the surface is interpolated in logs)".into());
+    }
+    let settings = format!(
+        "{}, runs {}",
+        surface_settings(&base),
+        if until_t500 { "to t500 (the spread column is the spread then)" } else { "to rest" }
+    );
+    let partial = out.with_extension("csv.partial");
+    // Rows already computed with these settings.
+    let mut rows: Vec<(f64, f64, String)> = Vec::new();
+    if let Ok(text) = std::fs::read_to_string(&partial) {
+        let mut lines = text.lines();
+        if lines.next() == Some(settings.as_str()) {
+            for line in lines {
+                let mut f = line.split(',');
+                if let (Some(Ok(t)), Some(Ok(e))) =
+                    (f.next().map(str::parse::<f64>), f.next().map(str::parse::<f64>))
+                {
+                    rows.push((t, e, line.to_string()));
+                }
+            }
+            eprintln!("resuming: {} rows from {}", rows.len(), partial.display());
+        }
+    }
+    if rows.is_empty() {
+        std::fs::write(&partial, format!("{settings}\n"))?;
+    }
+    let mut configs = Vec::new();
+    for &t in taus {
+        for &e in etas {
+            if !rows.iter().any(|r| r.0 == t && r.1 == e) {
+                configs.push(SlumpConfig { yield_stress: t, plastic_viscosity: e, ..base.clone() });
+            }
+        }
+    }
+    for c in &configs {
+        c.validate()?;
+    }
+    let total = configs.len();
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    eprintln!("{total} runs on {jobs} threads ({settings})");
+    let start = Instant::now();
+    let mut finished = 0usize;
+    let mut failure: Option<String> = None;
+    let mut file = std::fs::OpenOptions::new().append(true).open(&partial)?;
+    run_many(configs, jobs, until_t500, |_, c, result| match result {
+        Ok((o, rest, wall)) => {
+            let line = format!(
+                "{},{},{:.6},{:.6},{},{:.3e},{:.1}",
+                c.yield_stress,
+                c.plastic_viscosity,
+                o.spread,
+                o.t500,
+                rest.map_or(-1.0, |t| t),
+                o.volume_error,
+                wall
+            );
+            let _ = writeln!(file, "{line}");
+            let _ = file.flush();
+            rows.push((c.yield_stress, c.plastic_viscosity, line));
+            finished += 1;
+            let elapsed = start.elapsed().as_secs_f64();
+            eprintln!(
+                "[{finished}/{total}] tau_y {:.1} Pa, eta {:.1} Pa s: spread {:.0} mm, t500 {:.2} s \
+                 ({wall:.0} s); {:.0} s left",
+                c.yield_stress,
+                c.plastic_viscosity,
+                o.spread * 1e3,
+                o.t500,
+                elapsed / finished as f64 * (total - finished) as f64
+            );
+        }
+        Err(e) => {
+            failure.get_or_insert(format!(
+                "tau_y {} Pa, eta {} Pa s: {}",
+                c.yield_stress,
+                c.plastic_viscosity,
+                e.message()
+            ));
+        }
+    })?;
+    if let Some(f) = failure {
+        return Err(format!(
+            "a run failed ({f}); the finished rows are kept in {}",
+            partial.display()
+        )
+        .into());
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    let mut text = format!(
+        "# Slump-flow response surface of libscc: the final spread and t500 simulated on a grid \
+         of (tau_y, eta).\n# Regenerate with: scc {}\n# density = {}\n# settings: {settings}\n\
+         {SURFACE_HEADER}\n",
+        command.join(" "),
+        base.density
+    );
+    for r in &rows {
+        text.push_str(&r.2);
+        text.push('\n');
+    }
+    std::fs::write(out, text)?;
+    std::fs::remove_file(&partial)?;
+    eprintln!(
+        "wrote {} ({} rows, {:.0} s)",
+        out.display(),
+        rows.len(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// `scc rheology ...`.
+pub fn rheology(cmd: RheologyCommand, json: bool) -> CliResult {
+    let RheologyCommand::Fit { spread, t500, density, verify, verify_spacing } = cmd;
+    let start = Instant::now();
+    let surface = scc::slump::fit::ResponseSurface::builtin()?;
+    let fit = surface.fit(spread, t500, density)?;
+    let fit_wall_s = start.elapsed().as_secs_f64();
+    let verified = if verify {
+        let config = SlumpConfig {
+            yield_stress: fit.yield_stress,
+            plastic_viscosity: fit.plastic_viscosity,
+            density,
+            spacing: verify_spacing,
+            ..SlumpConfig::default()
+        };
+        let start = Instant::now();
+        let mut run = SlumpFlow::new(config)?;
+        run.run(|_| {})?;
+        let o = run.observe();
+        Some(serde_json::json!({
+            "spacing": run.spacing(),
+            "spread": o.spread,
+            "t500": o.t500,
+            "rest_time": run.rest_time(),
+            "wall_s": start.elapsed().as_secs_f64(),
+        }))
+    } else {
+        None
+    };
+    if json {
+        return print_json(&serde_json::json!({
+            "target": {"spread": spread, "t500": t500, "density": density},
+            "yield_stress": fit.yield_stress,
+            "plastic_viscosity": fit.plastic_viscosity,
+            "reproduced": {"spread": fit.spread, "t500": fit.t500},
+            "wall_s": fit_wall_s,
+            "surface": surface.settings,
+            "verified": verified,
+        }));
+    }
+    println!(
+        "slump test: spread {:.0} mm, t500 {:.2} s, density {:.0} kg/m^3",
+        spread * 1e3,
+        t500,
+        density
+    );
+    println!(
+        "  yield stress {:.1} Pa, plastic viscosity {:.1} Pa s  (fitted in {:.1} ms)",
+        fit.yield_stress,
+        fit.plastic_viscosity,
+        fit_wall_s * 1e3
+    );
+    println!(
+        "  the surface reproduces spread {:.0} mm, t500 {:.2} s ({})",
+        fit.spread * 1e3,
+        fit.t500,
+        surface.settings
+    );
+    if let Some(v) = verified {
+        println!(
+            "  direct simulation at {:.2} mm: spread {:.0} mm, t500 {:.2} s ({:.0} s of wall time)",
+            v["spacing"].as_f64().unwrap_or(0.0) * 1e3,
+            v["spread"].as_f64().unwrap_or(0.0) * 1e3,
+            v["t500"].as_f64().unwrap_or(-1.0),
+            v["wall_s"].as_f64().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}
+
+/// Runs `configs` on `jobs` threads (each simulation on one core: independent scenes of a few
+/// thousand particles scale better side by side than split), calling `done` with each result
+/// as it finishes, in completion order.
+pub fn run_many(
+    configs: Vec<SlumpConfig>,
+    jobs: usize,
+    until_t500: bool,
+    mut done: impl FnMut(usize, &SlumpConfig, scc::Result<(SlumpObservation, Option<f64>, f64)>) + Send,
+) -> CliResult {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let done = Mutex::new(&mut done);
+    let configs = &configs;
+    std::thread::scope(|scope| -> CliResult {
+        let mut handles = Vec::new();
+        for _ in 0..jobs.max(1) {
+            handles.push(scope.spawn(|| -> Result<(), String> {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .map_err(|e| e.to_string())?;
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(config) = configs.get(k) else { return Ok(()) };
+                    let start = Instant::now();
+                    let result = pool.install(|| -> scc::Result<_> {
+                        let mut run = SlumpFlow::new(config.clone())?;
+                        if until_t500 {
+                            // The fit needs only t500: stop there (or at rest, or at the end).
+                            let end = config.end_time;
+                            while run.observe().t500 < 0.0
+                                && run.rest_time().is_none()
+                                && run.time() < end - 1e-12
+                            {
+                                run.advance((run.time() + 0.1).min(end), |_| {})?;
+                            }
+                        } else {
+                            run.run(|_| {})?;
+                        }
+                        Ok((run.observe().clone(), run.rest_time(), start.elapsed().as_secs_f64()))
+                    });
+                    let mut done = done.lock().map_err(|_| "a worker panicked".to_string())?;
+                    (*done)(k, config, result);
+                }
+            }));
+        }
+        for h in handles {
+            h.join().map_err(|_| "a worker thread panicked")??;
+        }
+        Ok(())
+    })
 }

@@ -186,7 +186,12 @@ impl<const D: usize> Scene<D> {
         if !(length > 0.0 && length.is_finite()) {
             return Err(Error::InvalidArgument("a wall normal must be a non-zero vector".into()));
         }
-        self.walls.push(WallParticle { position, body: body as u16, normal: normal / length, depth });
+        self.walls.push(WallParticle {
+            position,
+            body: body as u16,
+            normal: normal / length,
+            depth,
+        });
         Ok(())
     }
 
