@@ -28,9 +28,9 @@
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"><Real unit="s"/></ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="yield_stress" valueReference="1" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="30" unit="Pa"/></ScalarVariable>
+    <ScalarVariable name="yield_stress" valueReference="1" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="32.4" unit="Pa"/></ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="plastic_viscosity" valueReference="2" description="Bingham plastic viscosity eta" causality="input" variability="continuous"><Real start="40" unit="Pa.s"/></ScalarVariable>
+    <ScalarVariable name="plastic_viscosity" valueReference="2" description="Bingham plastic viscosity eta" causality="input" variability="continuous"><Real start="34" unit="Pa.s"/></ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="cone_lift_time" valueReference="3" description="Time the cone takes to rise clear of the concrete (0 = removed at once)" causality="input" variability="continuous"><Real start="2" unit="s"/></ScalarVariable>
     <!-- index 5 -->

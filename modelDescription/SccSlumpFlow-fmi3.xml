@@ -39,8 +39,8 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.1"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" declaredType="Time"/>
-    <Float64 name="yield_stress" valueReference="1" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="30" declaredType="Stress"/>
-    <Float64 name="plastic_viscosity" valueReference="2" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="40" declaredType="Viscosity"/>
+    <Float64 name="yield_stress" valueReference="1" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="32.4" declaredType="Stress"/>
+    <Float64 name="plastic_viscosity" valueReference="2" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="34" declaredType="Viscosity"/>
     <Float64 name="cone_lift_time" valueReference="3" description="Time the cone takes to rise clear of the concrete (0 = removed at once)" causality="input" variability="continuous" start="2" declaredType="Time"/>
     <Float64 name="density" valueReference="10" description="Mix density" causality="parameter" variability="fixed" start="2310" declaredType="Density"/>
     <Float64 name="particle_spacing" valueReference="11" description="SPH initial spacing r0: the accuracy/speed knob" causality="parameter" variability="fixed" start="0.01" declaredType="Length"/>

@@ -30,9 +30,9 @@
     <!-- index 2 -->
     <ScalarVariable name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous"><Real start="1" unit="s"/></ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="30" unit="Pa"/></ScalarVariable>
+    <ScalarVariable name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous"><Real start="32.4" unit="Pa"/></ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous"><Real start="9" unit="Pa.s"/></ScalarVariable>
+    <ScalarVariable name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous"><Real start="34" unit="Pa.s"/></ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="density" valueReference="10" description="Mix density" causality="parameter" variability="fixed"><Real start="2310" unit="kg/m3"/></ScalarVariable>
     <!-- index 6 -->

@@ -40,8 +40,8 @@
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" declaredType="Time"/>
     <Float64 name="gate_lift_time" valueReference="1" description="Time the gate takes to rise fully (0 = instantaneous)" causality="input" variability="continuous" start="1" declaredType="Time"/>
-    <Float64 name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="30" declaredType="Stress"/>
-    <Float64 name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="9" declaredType="Viscosity"/>
+    <Float64 name="yield_stress" valueReference="2" description="Bingham yield stress tau_y" causality="input" variability="continuous" start="32.4" declaredType="Stress"/>
+    <Float64 name="plastic_viscosity" valueReference="3" description="Bingham plastic viscosity eta" causality="input" variability="continuous" start="34" declaredType="Viscosity"/>
     <Float64 name="density" valueReference="10" description="Mix density" causality="parameter" variability="fixed" start="2310" declaredType="Density"/>
     <Float64 name="particle_spacing" valueReference="11" description="SPH initial spacing r0: the accuracy/speed knob" causality="parameter" variability="fixed" start="0.01" declaredType="Length"/>
     <Int32 name="dimension" valueReference="12" description="3: full 3D; 2: vertical mid-plane slice, no bars" causality="parameter" variability="fixed" start="3"/>

@@ -47,8 +47,17 @@ impl SizeEstimate {
     }
 }
 
+/// Yield stress of the defaults, Pa: mix 60C's, from its slump spread (655 mm, Roussel &
+/// Coussot), rounded to 0.1 Pa; a test keeps it equal to the fit.
+pub const DEFAULT_YIELD_STRESS: f64 = 32.4;
+/// Plastic viscosity of the defaults, Pa s: mix 60C's, fitted to its slump test's t500
+/// (1.40 s) by `slump::fit`, rounded to 0.1 Pa s. Table 7.1's 9.00 Pa s (Eq. 4.7) makes the
+/// L-box 2-3x too fast; this one predicts it best of the sources measured (docs/VALIDATION.md).
+pub const DEFAULT_PLASTIC_VISCOSITY: f64 = 34.0;
+
 /// Everything that defines one L-box run. Defaults: the standard apparatus with two bars,
-/// filled to 12.0 litres, mix 60C of the thesis (eta 9.00 Pa s, Table 7.1; density 2310 kg/m^3 as fmu.md sets).
+/// filled to 12.0 litres, mix 60C of the thesis with the rheology fitted to its slump test
+/// ([`DEFAULT_YIELD_STRESS`], [`DEFAULT_PLASTIC_VISCOSITY`]; density 2310 kg/m^3 as fmu.md sets).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LboxConfig {
     /// Apparatus geometry, bar layout and fill height.
@@ -93,8 +102,8 @@ impl Default for LboxConfig {
     fn default() -> Self {
         LboxConfig {
             geometry: LboxGeometry::default(),
-            yield_stress: 30.0,
-            plastic_viscosity: 9.0,
+            yield_stress: DEFAULT_YIELD_STRESS,
+            plastic_viscosity: DEFAULT_PLASTIC_VISCOSITY,
             density: 2310.0,
             regularisation: 1000.0,
             gate_lift_time: 1.0,

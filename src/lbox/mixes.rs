@@ -65,13 +65,18 @@ pub struct CMix {
     pub t400_thesis_sph: f64,
 }
 
-/// Where the yield stress of a run comes from.
+/// Where the rheology of a named mix comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum YieldSource {
-    /// The measured slump-flow spread through Roussel & Coussot's spread-regime formula.
+    /// Both from the mix's own slump test (`slump::fit`): the yield stress from the spread
+    /// (Roussel & Coussot), the plastic viscosity from t500 by the simulated slump. The
+    /// default: it predicts the L-box best of the three (docs/VALIDATION.md).
+    Fit,
+    /// The yield stress from the slump-flow spread (Roussel & Coussot's spread-regime
+    /// formula), the plastic viscosity of Table 7.1 (Eq. 4.7).
     Slump,
-    /// Table 7.1 of the thesis (175-190 Pa from an inverse SPH fit).
+    /// Both from Table 7.1 of the thesis (175-190 Pa from an inverse SPH fit; Eq. 4.7).
     Table,
 }
 
@@ -79,6 +84,7 @@ impl YieldSource {
     /// Lower-case name as the CLI spells it.
     pub fn name(self) -> &'static str {
         match self {
+            YieldSource::Fit => "fit",
             YieldSource::Slump => "slump",
             YieldSource::Table => "table",
         }
@@ -86,11 +92,25 @@ impl YieldSource {
 }
 
 impl CMix {
+    /// The rheology fitted to the mix's slump test (spread, t500, density; `slump::fit`).
+    pub fn slump_fit(&self) -> Result<crate::slump::fit::RheologyFit> {
+        crate::slump::fit::rheology_from_slump_flow(self.slump_spread, self.t500, self.density)
+    }
+
+    /// The plastic viscosity from `source`, Pa s: fitted to t500, or Table 7.1's.
+    pub fn plastic_viscosity(&self, source: YieldSource) -> Result<f64> {
+        match source {
+            YieldSource::Fit => Ok(self.slump_fit()?.plastic_viscosity),
+            YieldSource::Slump | YieldSource::Table => Ok(self.plastic_viscosity),
+        }
+    }
+
     /// The yield stress from `source`, Pa. The slump estimate uses the Abrams cone (5.50 l)
     /// and the mix's own density.
     pub fn yield_stress(&self, source: YieldSource) -> Result<f64> {
         match source {
             YieldSource::Table => Ok(self.yield_stress_table),
+            YieldSource::Fit => Ok(self.slump_fit()?.yield_stress),
             YieldSource::Slump => Ok(yield_stress_from_spread(
                 self.slump_spread,
                 self.density,
@@ -199,6 +219,16 @@ pub fn c_mix(name: &str) -> Result<CMix> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The library's default rheology is mix 60C's fit to its slump test (rounded to 0.1).
+    #[test]
+    fn the_default_rheology_is_mix_60c_fitted_to_its_slump_test() {
+        let fit = c_mix("60C").unwrap().slump_fit().unwrap();
+        let d = crate::lbox::config::LboxConfig::default();
+        assert!((fit.yield_stress - d.yield_stress).abs() <= 0.05, "{fit:?}");
+        assert!((fit.plastic_viscosity - d.plastic_viscosity).abs() <= 0.05, "{fit:?}");
+        assert_eq!(d.plastic_viscosity, crate::slump::SlumpConfig::default().plastic_viscosity);
+    }
 
     #[test]
     fn six_c_mixes_are_built_in_with_every_column() {

@@ -106,6 +106,7 @@ pub fn profile_svg(title: &str, profile: &[(f64, f64)], marks: &ProfileMarks) ->
 
 fn source_colour(source: YieldSource) -> RGBColor {
     match source {
+        YieldSource::Fit => GREEN,
         YieldSource::Slump => BLUE,
         YieldSource::Table => RED,
     }

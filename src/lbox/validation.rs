@@ -23,7 +23,7 @@ const AGGREGATE_COUNTS_CSV: &str =
 pub fn mix_config(mix: &CMix, source: YieldSource, base: &LboxConfig) -> Result<LboxConfig> {
     Ok(LboxConfig {
         yield_stress: mix.yield_stress(source)?,
-        plastic_viscosity: mix.plastic_viscosity,
+        plastic_viscosity: mix.plastic_viscosity(source)?,
         density: mix.density,
         ..base.clone()
     })

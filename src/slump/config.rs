@@ -60,8 +60,8 @@ pub struct SlumpConfig {
 impl Default for SlumpConfig {
     fn default() -> Self {
         SlumpConfig {
-            yield_stress: 30.0,
-            plastic_viscosity: 40.0,
+            yield_stress: crate::lbox::config::DEFAULT_YIELD_STRESS,
+            plastic_viscosity: crate::lbox::config::DEFAULT_PLASTIC_VISCOSITY,
             density: 2310.0,
             regularisation: 1000.0,
             cone_lift_time: DEFAULT_CONE_LIFT_TIME,

@@ -190,7 +190,36 @@ static void slump(void) {
   CHECK(scc_yield_stress_from_slump(0.6, 2300.0, 0.0, NULL) == SCC_INVALID_ARGUMENT);
 }
 
+/* The rheology of a slump-flow test: tau_y by the closed form above, eta from t500. */
+static void rheology(void) {
+  SccRheology r = {0.0, 0.0};
+  CHECK(scc_rheology_from_slump_flow(0.655, 1.40, 2310.3, &r) == SCC_OK);
+  double tau = 0.0;
+  CHECK(scc_yield_stress_from_slump(0.655, 2310.3, 0.0, &tau) == SCC_OK);
+  CHECK_REL(r.yield_stress, tau, 1e-12);
+  CHECK(r.plastic_viscosity > 10.0 && r.plastic_viscosity < 100.0);
+  /* A slower test of the same spread needs a more viscous mix. */
+  SccRheology slower = {0.0, 0.0};
+  CHECK(scc_rheology_from_slump_flow(0.655, 2.0, 2310.3, &slower) == SCC_OK);
+  CHECK(slower.plastic_viscosity > r.plastic_viscosity);
+  const SccRheology sentinel = {-7.0, -7.0};
+  struct { double spread, t500, density; SccStatus status; } bad[] = {
+      {NAN, 1.4, 2310.0, SCC_INVALID_ARGUMENT}, {0.655, 0.0, 2310.0, SCC_INVALID_ARGUMENT},
+      {0.655, 1.4, INFINITY, SCC_INVALID_ARGUMENT}, {0.45, 1.4, 2310.0, SCC_OUT_OF_RANGE},
+      {0.655, 60.0, 2310.0, SCC_OUT_OF_RANGE}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    SccRheology out = sentinel;
+    CHECK(scc_rheology_from_slump_flow(bad[i].spread, bad[i].t500, bad[i].density, &out) ==
+          bad[i].status);
+    CHECK(out.yield_stress == sentinel.yield_stress &&
+          out.plastic_viscosity == sentinel.plastic_viscosity);
+    CHECK(scc_last_error()[0] != '\0');
+  }
+  CHECK(scc_rheology_from_slump_flow(0.655, 1.4, 2310.0, NULL) == SCC_INVALID_ARGUMENT);
+}
+
 int main(void) {
+  rheology();
   strength();
   paste();
   properties();

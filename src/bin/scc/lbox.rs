@@ -24,15 +24,18 @@ use crate::quantities::*;
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Source {
-    /// From the mix's slump-flow spread (Roussel & Coussot 2005, Abrams cone 5.5 l).
+    /// Both from the mix's slump test: tau_y from the spread, eta from t500 (scc rheology fit).
+    Fit,
+    /// tau_y from the slump-flow spread (Roussel & Coussot 2005), eta of Table 7.1.
     Slump,
-    /// Table 7.1 of the thesis (inverse SPH fit).
+    /// Both from Table 7.1 of the thesis (inverse SPH fit; Eq. 4.7).
     Table,
 }
 
 impl From<Source> for YieldSource {
     fn from(s: Source) -> Self {
         match s {
+            Source::Fit => YieldSource::Fit,
             Source::Slump => YieldSource::Slump,
             Source::Table => YieldSource::Table,
         }
@@ -41,9 +44,13 @@ impl From<Source> for YieldSource {
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Sources {
+    Fit,
     Slump,
     Table,
+    /// slump and table.
     Both,
+    /// fit, slump and table.
+    All,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -156,8 +163,9 @@ pub struct RunArgs {
     /// A C mix of the thesis (30C, 40C, 50C, 60C, 70C, 80C).
     #[arg(long)]
     mix: Option<String>,
-    /// Where a named mix's yield stress comes from.
-    #[arg(long, value_enum, default_value = "slump")]
+    /// Where a named mix's rheology comes from (fit: both from its slump test, the default,
+    /// which predicts the L-box best; docs/VALIDATION.md).
+    #[arg(long, value_enum, default_value = "fit")]
     yield_source: Source,
     /// Plastic viscosity eta, Pa s (overrides the mix's).
     #[arg(long, value_parser = viscosity)]
@@ -204,8 +212,8 @@ pub struct RunArgs {
 
 #[derive(Args)]
 pub struct ValidateArgs {
-    /// Which yield stress to validate with.
-    #[arg(long, value_enum, default_value = "both")]
+    /// Which rheology to validate with.
+    #[arg(long, value_enum, default_value = "fit")]
     yield_source: Sources,
     /// Initial particle spacing.
     #[arg(long, value_parser = spacing, default_value = "12.5mm")]
@@ -231,8 +239,8 @@ pub struct AggregateArgs {
     /// The mix (Tables 7.2 and 7.5 have 40C and 60C).
     #[arg(long, default_value = "40C")]
     mix: String,
-    /// Where the yield stress comes from.
-    #[arg(long, value_enum, default_value = "slump")]
+    /// Where the rheology comes from (fit: both from the mix's slump test).
+    #[arg(long, value_enum, default_value = "fit")]
     yield_source: Source,
     /// Bars behind the gate: 0, 2 or 3.
     #[arg(long, value_parser = bars, default_value = "2")]
@@ -653,9 +661,11 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
             .collect::<Result<_, _>>()?
     };
     let sources: Vec<YieldSource> = match args.yield_source {
+        Sources::Fit => vec![YieldSource::Fit],
         Sources::Slump => vec![YieldSource::Slump],
         Sources::Table => vec![YieldSource::Table],
         Sources::Both => vec![YieldSource::Slump, YieldSource::Table],
+        Sources::All => vec![YieldSource::Fit, YieldSource::Slump, YieldSource::Table],
     };
     let base = args.scene.config(Some(args.spacing), None)?;
     new_lbox(base.clone())?; // refuses a bad resolution before the first long run

@@ -135,6 +135,9 @@ pub enum RheologyCommand {
         /// Spacing of the --verify simulation.
         #[arg(long, value_parser = spacing, default_value = "10mm")]
         verify_spacing: f64,
+        /// Another response surface (a file of `scc slump surface`) instead of the library's.
+        #[arg(long)]
+        surface: Option<PathBuf>,
     },
 }
 
@@ -413,9 +416,16 @@ fn surface(
 
 /// `scc rheology ...`.
 pub fn rheology(cmd: RheologyCommand, json: bool) -> CliResult {
-    let RheologyCommand::Fit { spread, t500, density, verify, verify_spacing } = cmd;
+    let RheologyCommand::Fit { spread, t500, density, verify, verify_spacing, surface } = cmd;
     let start = Instant::now();
-    let surface = scc::slump::fit::ResponseSurface::builtin()?;
+    let surface = match surface {
+        Some(path) => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("--surface {}: {e}", path.display()))?;
+            scc::slump::fit::ResponseSurface::parse(&text)?
+        }
+        None => scc::slump::fit::ResponseSurface::builtin()?,
+    };
     let fit = surface.fit(spread, t500, density)?;
     let fit_wall_s = start.elapsed().as_secs_f64();
     let verified = if verify {
