@@ -126,7 +126,7 @@ fn check_vtk(path: &Path) {
 }
 
 #[test]
-fn json_run_reports_the_mix_data_and_the_slump_yield_stress() {
+fn json_run_reports_the_mix_data_and_the_rheology_fitted_to_its_slump_test() {
     let mut args = vec!["--json", "lbox", "run", "--mix", "40C"];
     args.extend(COARSE_2D);
     let o = scc(&args);
@@ -135,8 +135,16 @@ fn json_run_reports_the_mix_data_and_the_slump_yield_stress() {
     let row = mix_row("40C");
     assert_eq!(v["measured"]["t400"].as_f64().unwrap(), column(&row, "t400_exp_s"));
     assert_eq!(v["thesis_sph"]["t200"].as_f64().unwrap(), column(&row, "t200_thesis_sph_s"));
-    assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), column(&row, "plastic_viscosity_pa_s"));
-    // Roussel & Coussot from the 650 mm spread: tau_y = 225 rho g V^2 / (128 pi^2 R^5).
+    // The default rheology is the fit to the mix's own slump test (spread, t500, density).
+    let fit = scc::slump::fit::rheology_from_slump_flow(
+        1e-3 * column(&row, "slump_spread_mm"),
+        column(&row, "t500_s"),
+        column(&row, "density_kg_m3"),
+    )
+    .unwrap();
+    assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), fit.plastic_viscosity);
+    // Its yield stress is Roussel & Coussot's from the 650 mm spread:
+    // tau_y = 225 rho g V^2 / (128 pi^2 R^5).
     let (rho, r) = (column(&row, "density_kg_m3"), 0.5e-3 * column(&row, "slump_spread_mm"));
     let cone = std::f64::consts::PI * 0.3 / 3.0 * (0.05f64.powi(2) + 0.05 * 0.1 + 0.1f64.powi(2));
     let tau = 225.0 * rho * 9.81 * cone * cone / (128.0 * std::f64::consts::PI.powi(2) * r.powi(5));
@@ -147,6 +155,13 @@ fn json_run_reports_the_mix_data_and_the_slump_yield_stress() {
     );
     assert_eq!(v["dimension"], 2);
     assert_eq!(v["half_width"], false);
+    // The spread's yield stress with Table 7.1's viscosity on request.
+    let mut args = vec!["--json", "lbox", "run", "--mix", "40C", "--yield-source", "slump"];
+    args.extend(["--dim", "2", "--spacing", "25mm", "--end-time", "0.1"]);
+    let o = scc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["plastic_viscosity"].as_f64().unwrap(), column(&row, "plastic_viscosity_pa_s"));
     // Table 7.1's value on request, and explicit values override the mix's.
     let mut args = vec!["--json", "lbox", "run", "--mix", "40C", "--yield-source", "table"];
     args.extend(["--viscosity", "12Pa.s", "--dim", "2", "--spacing", "25mm", "--end-time", "0.1"]);

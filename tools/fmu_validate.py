@@ -217,7 +217,7 @@ def main(argv=None):
     parser.add_argument("--yield", dest="source", default="both", choices=scc_data.YIELD_SOURCES + ("both",))
     parser.add_argument("--out", default=str(scc_data.ROOT / "docs"), help="folder for the .md, .csv, .svg")
     args = parser.parse_args(argv)
-    sources = scc_data.YIELD_SOURCES if args.source == "both" else (args.source,)
+    sources = ("slump", "table") if args.source == "both" else (args.source,)
     lib = scc_data.load_libscc()
     results = run_all(lib, sources, args.spacing, args.dimension, args.end_time, args.interval)
     settings = {"spacing": args.spacing, "dimension": args.dimension, "end_time": args.end_time,

@@ -1,10 +1,13 @@
-"""The main demo: the L-box test of mix 60C through the FMU, beside the lab and the thesis.
+"""The main demo: mix 60C's slump test in, its rheology fitted, the L-box through the FMU out.
 
-Loads fmu/SccLBox.fmu (FMI 2.0 Co-Simulation) with fmpy, sets mix 60C of the thesis (plastic
-viscosity 9.00 Pa s and density 2310 kg/m^3 from lbox_c_mixes.csv, yield stress from the mix's
-slump spread by Roussel & Coussot through the C ABI), runs it until the flow has stopped or
-the end time, printing a line per communication step, and prints t200, t400, H1, H2, H2/H1
-beside the measured values (Table 5.4) and the thesis's simulated ones (Table 7.4).
+The chain a user runs: the mix's slump-flow test (spread 655 mm, t500 1.40 s, density
+2310.3 kg/m^3, Table 5.3) goes into `scc_rheology_from_slump_flow` (C ABI, ctypes), which
+gives the yield stress (from the spread, Roussel & Coussot) and the plastic viscosity (from
+t500, by the simulated slump). Those go into fmu/SccLBox.fmu (FMI 2.0 Co-Simulation) with
+fmpy, which runs until the flow has stopped or the end time, printing a line per
+communication step; then t200, t400, H1, H2, H2/H1 are printed beside the measured values
+(Table 5.4) and the thesis's simulated ones (Table 7.4). `--yield slump|table` runs the older
+sources (Table 7.1's viscosity) instead.
 
     make demo                                  # build, package, venv, then this script
     .venv/bin/python tools/lbox_demo.py --spacing 0.01 --end-time 6 --yield table
@@ -18,7 +21,7 @@ import scc_data
 # flow in about 1.5 min on 2 cores. Finer spacing is more accurate and slower (~r0^-4).
 DEMO_SPACING = 0.0125
 # Simulated time after which the demo stops even if the flow still creeps, s.
-DEMO_END_TIME = 4.0
+DEMO_END_TIME = 8.0
 # Communication step of the master, s.
 DEMO_INTERVAL = 0.1
 DEMO_MIX = "60C"
@@ -30,8 +33,9 @@ def main(argv=None):
     parser.add_argument("--spacing", type=float, default=DEMO_SPACING, help="SPH spacing r0, m")
     parser.add_argument("--end-time", type=float, default=DEMO_END_TIME, help="simulated s")
     parser.add_argument("--dimension", type=int, default=3, choices=(2, 3))
-    parser.add_argument("--yield", dest="source", default="slump", choices=scc_data.YIELD_SOURCES,
-                        help="yield stress from the slump spread (default) or Table 7.1")
+    parser.add_argument("--yield", dest="source", default="fit", choices=scc_data.YIELD_SOURCES,
+                        help="rheology fitted to the slump test (default), tau_y from the spread "
+                             "with Table 7.1's eta, or Table 7.1")
     args = parser.parse_args(argv)
 
     rows = {row["mix"]: row for row in scc_data.c_mixes()}
@@ -41,10 +45,16 @@ def main(argv=None):
     lib = scc_data.load_libscc()
     inputs = scc_data.mix_inputs(lib, row, args.source)
     inputs.update(particle_spacing=args.spacing, dimension=args.dimension)
+    if args.source == "fit":
+        print(f"slump test of mix {args.mix} in: spread {row['slump_spread_mm']} mm, t500 "
+              f"{row['t500_s']} s, density {row['density_kg_m3']} kg/m^3")
+        print(f"rheology fitted (scc_rheology_from_slump_flow): tau_y = {inputs['yield_stress']:.1f} Pa "
+              f"(spread, Roussel & Coussot), eta = {inputs['plastic_viscosity']:.1f} Pa s (t500, simulated "
+              f"slump; Table 7.1 has {float(row['plastic_viscosity_pa_s']):.2f})")
     print(f"L-box through {scc_data.FMU2.name} (fmpy), mix {args.mix}: "
           f"eta = {inputs['plastic_viscosity']:.2f} Pa s, rho = {inputs['density']:.1f} kg/m^3, "
           f"tau_y = {inputs['yield_stress']:.1f} Pa "
-          f"({'slump spread ' + row['slump_spread_mm'] + ' mm, Roussel & Coussot' if args.source == 'slump' else 'Table 7.1'}), "
+          f"({ {'fit': 'fitted to the slump test', 'slump': 'slump spread ' + row['slump_spread_mm'] + ' mm, Roussel & Coussot', 'table': 'Table 7.1'}[args.source]}), "
           f"{args.dimension}D, r0 = {1e3 * args.spacing:g} mm, up to {args.end_time:g} s")
 
     def progress(t, out, wall_s):

@@ -26,8 +26,9 @@ SLUMP_OUTPUTS = ["spread", "t500", "blocking_step", "flow_stopped", "volume_erro
 class SccRheology(ctypes.Structure):
     _fields_ = [("yield_stress", ctypes.c_double), ("plastic_viscosity", ctypes.c_double)]
 
-# Where a yield stress comes from: the slump spread (Roussel & Coussot) or Table 7.1.
-YIELD_SOURCES = ("slump", "table")
+# Where a mix's rheology comes from: both fitted to its slump test (the default), the yield
+# stress from the slump spread (Roussel & Coussot) with Table 7.1's viscosity, or Table 7.1.
+YIELD_SOURCES = ("fit", "slump", "table")
 
 
 def c_mixes():
@@ -66,9 +67,13 @@ def yield_stress_from_slump(lib, spread_m, density):
     return tau_y.value
 
 
-def mix_inputs(lib, row, source="slump"):
+def mix_inputs(lib, row, source="fit"):
     """The FMU's rheology inputs for one CSV row: yield stress, plastic viscosity, density."""
     density = float(row["density_kg_m3"])
+    if source == "fit":
+        tau_y, eta = rheology_from_slump_flow(
+            lib, float(row["slump_spread_mm"]) * 1e-3, float(row["t500_s"]), density)
+        return {"yield_stress": tau_y, "plastic_viscosity": eta, "density": density}
     if source == "slump":
         tau_y = yield_stress_from_slump(lib, float(row["slump_spread_mm"]) * 1e-3, density)
     elif source == "table":

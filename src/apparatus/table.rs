@@ -273,3 +273,53 @@ pub fn check_tables<C, O>(
     }
     problems
 }
+
+/// Declares a [`Setting`] in one line of an apparatus's table: name, id, type, causality,
+/// unit, description, getter and setter.
+macro_rules! setting {
+    ($name:literal, $id:literal, $t:ident, $c:ident, $unit:literal, $doc:literal,
+     get: $get:expr, set: $set:expr) => {
+        $crate::apparatus::table::Setting {
+            name: $name,
+            id: $id,
+            var_type: $crate::apparatus::table::VarType::$t,
+            causality: $crate::apparatus::table::Causality::$c,
+            unit: $unit,
+            description: $doc,
+            get: $get,
+            set: $set,
+        }
+    };
+}
+
+pub(crate) use setting;
+
+/// Declares an [`Output`] in one line of an apparatus's table (with an optional legacy CSV
+/// name).
+macro_rules! output {
+    ($name:literal, $id:literal, $t:ident, $v:ident, $unit:literal, $doc:literal,
+     $read:expr $(, legacy: $old:literal)?) => {
+        $crate::apparatus::table::Output {
+            name: $name,
+            id: $id,
+            var_type: $crate::apparatus::table::VarType::$t,
+            causality: $crate::apparatus::table::Causality::Output,
+            variability: $crate::apparatus::table::Variability::$v,
+            unit: $unit,
+            description: $doc,
+            read: $read,
+            legacy: $crate::apparatus::table::output!(@legacy $($old)?),
+        }
+    };
+    (@legacy) => { None };
+    (@legacy $old:literal) => { Some($old) };
+}
+
+pub(crate) use output;
+
+/// Writes a real setting: only its type is the setter's to check; its range is
+/// the apparatus's `validate`'s, which every interface calls after setting.
+pub fn real(v: Value, name: &str, field: &mut f64) -> Result<()> {
+    *field = v.real(name)?;
+    Ok(())
+}

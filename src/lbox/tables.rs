@@ -3,36 +3,12 @@
 //! XMLs, the CLI's CSV and JSON columns and the check of the C struct `SccLboxObservation`
 //! come from these tables.
 
+use crate::Error;
 use crate::apparatus::Dimension;
-use crate::apparatus::table::{
-    Causality, Output, OutputArray, Setting, Value, VarType, Variability,
-};
+use crate::apparatus::table::Output;
+use crate::apparatus::table::{OutputArray, Setting, Value, output, real, setting};
 use crate::lbox::config::{LboxConfig, LboxObservation};
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
-use crate::{Error, Result};
-
-macro_rules! setting {
-    ($name:literal, $id:literal, $t:ident, $c:ident, $unit:literal, $doc:literal,
-     get: $get:expr, set: $set:expr) => {
-        Setting {
-            name: $name,
-            id: $id,
-            var_type: VarType::$t,
-            causality: Causality::$c,
-            unit: $unit,
-            description: $doc,
-            get: $get,
-            set: $set,
-        }
-    };
-}
-
-/// Writes a real setting: only its type is the setter's to check; its range is
-/// [`LboxConfig::validate`]'s, which every interface calls after setting.
-fn real(v: Value, name: &str, field: &mut f64) -> Result<()> {
-    *field = v.real(name)?;
-    Ok(())
-}
 
 /// Parameters and inputs.
 pub const SETTINGS: &[Setting<LboxConfig>] = &[
@@ -95,25 +71,6 @@ pub const SETTINGS: &[Setting<LboxConfig>] = &[
         get: |c| Value::Real(c.regularisation),
         set: |c, v| real(v, "regularisation", &mut c.regularisation)),
 ];
-
-macro_rules! output {
-    ($name:literal, $id:literal, $t:ident, $v:ident, $unit:literal, $doc:literal,
-     $read:expr $(, legacy: $old:literal)?) => {
-        Output {
-            name: $name,
-            id: $id,
-            var_type: VarType::$t,
-            causality: Causality::Output,
-            variability: Variability::$v,
-            unit: $unit,
-            description: $doc,
-            read: $read,
-            legacy: output!(@legacy $($old)?),
-        }
-    };
-    (@legacy) => { None };
-    (@legacy $old:literal) => { Some($old) };
-}
 
 /// The time and the outputs, in the order of the CSV columns.
 pub const OUTPUTS: &[Output<LboxObservation>] = &[

@@ -2,32 +2,10 @@
 //! FMU": the names are the contract; the ids are the FMU value references). The FMU's
 //! variables, its modelDescription XMLs and the CLI's columns come from these tables.
 
+use crate::Error;
 use crate::apparatus::Dimension;
-use crate::apparatus::table::{Causality, Output, Setting, Value, VarType, Variability};
+use crate::apparatus::table::{Output, Setting, Value, output, real, setting};
 use crate::slump::config::{SlumpConfig, SlumpObservation};
-use crate::{Error, Result};
-
-macro_rules! setting {
-    ($name:literal, $id:literal, $t:ident, $c:ident, $unit:literal, $doc:literal,
-     get: $get:expr, set: $set:expr) => {
-        Setting {
-            name: $name,
-            id: $id,
-            var_type: VarType::$t,
-            causality: Causality::$c,
-            unit: $unit,
-            description: $doc,
-            get: $get,
-            set: $set,
-        }
-    };
-}
-
-/// Writes a real setting; its range is [`SlumpConfig::validate`]'s.
-fn real(v: Value, name: &str, field: &mut f64) -> Result<()> {
-    *field = v.real(name)?;
-    Ok(())
-}
 
 /// Parameters and inputs.
 pub const SETTINGS: &[Setting<SlumpConfig>] = &[
@@ -80,22 +58,6 @@ pub const SETTINGS: &[Setting<SlumpConfig>] = &[
         get: |c| Value::Real(c.regularisation),
         set: |c, v| real(v, "regularisation", &mut c.regularisation)),
 ];
-
-macro_rules! output {
-    ($name:literal, $id:literal, $t:ident, $v:ident, $unit:literal, $doc:literal, $read:expr) => {
-        Output {
-            name: $name,
-            id: $id,
-            var_type: VarType::$t,
-            causality: Causality::Output,
-            variability: Variability::$v,
-            unit: $unit,
-            description: $doc,
-            read: $read,
-            legacy: None,
-        }
-    };
-}
 
 /// The time and the outputs, in the order of the CSV columns.
 pub const OUTPUTS: &[Output<SlumpObservation>] = &[
