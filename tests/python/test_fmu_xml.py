@@ -2,6 +2,7 @@
 
 fmpy validate reads the XML only and never loads the binary, so this proves the XML alone;
 the FMU tests that load and run the archives are separate."""
+import re
 import zipfile
 
 import pytest
@@ -10,7 +11,7 @@ from fmpy.validation import validate_fmu
 from conftest import ROOT
 
 
-@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+@pytest.mark.parametrize("version", ["fmi2", "fmi3", "SccSlumpFlow-fmi2", "SccSlumpFlow-fmi3"])
 def test_model_description_source_validates(tmp_path, version):
     archive = tmp_path / f"{version}.fmu"
     with zipfile.ZipFile(archive, "w") as z:
@@ -21,8 +22,8 @@ def test_model_description_source_validates(tmp_path, version):
 def test_a_broken_description_is_caught(tmp_path):
     """The check can fail: an input without a start value is reported."""
     xml = (ROOT / "modelDescription" / "fmi2.xml").read_text()
-    broken = xml.replace('<Real start="30" unit="Pa"/>', '<Real unit="Pa"/>')
-    assert broken != xml
+    broken = re.sub(r'<Real start="[^"]*" unit="Pa"/>', '<Real unit="Pa"/>', xml, count=1)
+    assert broken != xml, "the yield stress input has a start value to remove"
     archive = tmp_path / "broken.fmu"
     with zipfile.ZipFile(archive, "w") as z:
         z.writestr("modelDescription.xml", broken)
