@@ -118,6 +118,17 @@ impl<A: Apparatus> ApparatusFmu<A> {
         let setting = A::settings().iter().find(|s| s.id == reference).ok_or_else(|| {
             Error::InvalidArgument(format!("value reference {reference} cannot be set"))
         })?;
+        // Every real setting is a physical quantity. A NaN or infinity is refused here, value
+        // by value: validating the whole configuration afterwards would miss one that a later
+        // value for the same reference in the same call overwrote.
+        if let Value::Real(x) = value
+            && !x.is_finite()
+        {
+            return Err(Error::InvalidArgument(format!(
+                "{} = {x} is not a finite number",
+                setting.name
+            )));
+        }
         (setting.set)(&mut self.config, value)?;
         if setting.causality == Causality::Input {
             self.inputs_changed = true;
@@ -279,5 +290,25 @@ impl<A: Apparatus> CoSimModel for ApparatusFmu<A> {
             inputs_changed: saved.inputs_changed,
             control: RunControl::default(),
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lbox::LboxApparatus;
+
+    /// A set naming one variable twice, a NaN first, is refused whole (found by the
+    /// hypothesis state machine of tests/python: the valid last value used to hide the NaN).
+    #[test]
+    fn a_nan_hidden_behind_a_later_value_of_the_same_variable_is_refused() {
+        let mut model = ApparatusFmu::<LboxApparatus>::factory();
+        let vr = crate::fmi::served::value_reference("SccLBox", "yield_stress").unwrap();
+        let before = model.get(vr);
+        let refused = model.set_all(&[(vr, Value::Real(f64::NAN)), (vr, Value::Real(10.0))]);
+        assert!(refused.unwrap_err().message().contains("not a finite number"));
+        assert_eq!(model.get(vr), before, "nothing of a refused set is applied");
+        model.set_all(&[(vr, Value::Real(1.0)), (vr, Value::Real(10.0))]).unwrap();
+        assert_eq!(model.get(vr), Value::Real(10.0), "the last of two valid values wins");
     }
 }
