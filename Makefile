@@ -29,9 +29,13 @@ build:
 $(CBINDGEN):
 	$(CARGO) install cbindgen --version $(CBINDGEN_VERSION) --locked --root $(TOOLS)
 
-$(VENV)/.installed: tests/python/requirements.txt
+## The venv: fmpy, pytest, hypothesis (tests/python/requirements.txt), Dask and matplotlib for
+## scc_sweep (python/requirements.txt), all pinned; python/ goes on its path (scc_sweep.pth).
+$(VENV)/.installed: tests/python/requirements.txt python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
-	$(VPY) -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+	$(VPY) -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt \
+		-r python/requirements.txt
+	echo "$(CURDIR)/python" > "$$($(VPY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/scc_sweep.pth"
 	touch $@
 
 ## Regenerate the committed C header from the Rust sources.
