@@ -94,7 +94,8 @@ def jobs(sweep, archive, done):
     return out
 
 
-def main(argv):
+def main(argv, client=None):
+    """The command; `client` runs it on an existing Dask client (kept open) instead."""
     pre = argparse.ArgumentParser(add_help=False)
     pre.add_argument("--fmu", default=str(DEFAULT_FMU))
     known, _ = pre.parse_known_args(argv)
@@ -123,16 +124,17 @@ def main(argv):
         "settings": sweep.settings(), "fmu": archive.version, "fmu_sha256": archive.sha256}, indent=1))
     if args.dry_run or not todo:
         return 0
-    return run(todo, results, archive, total, args)
+    return run(todo, results, archive, total, args, client)
 
 
-def run(todo, results, archive, total, args):
+def run(todo, results, archive, total, args, client=None):
     progress = Progress(total, total - len(todo), quiet=args.quiet)
-    client = None
+    own = client is None and not args.serial
     started = time.monotonic()
     try:
-        if not args.serial:
+        if own:
             client = runner.open_client(args.scheduler, args.workers, args.quiet)
+        if client is not None:
             runner.send_archive(client, archive, remote=bool(args.scheduler))
         lost = runner.execute(todo, results, progress, archive, client)
     except runner.Interrupted:
@@ -140,7 +142,7 @@ def run(todo, results, archive, total, args):
               f"left; run the same command again to go on ({results.path})", file=sys.stderr)
         return 130
     finally:
-        if client is not None:
+        if own and client is not None:
             close(client)
     print(f"done: {progress.done} runs in {duration(time.monotonic() - started)} "
           f"({progress.failed} failed, {len(lost)} lost) -> {results.path}", flush=True)
