@@ -143,7 +143,7 @@ def run(todo, results, archive, total, args, client=None):
         return 130
     finally:
         if own and client is not None:
-            close(client)
+            runner.close(client)
     print(f"done: {progress.done} runs in {duration(time.monotonic() - started)} "
           f"({progress.failed} failed, {len(lost)} lost) -> {results.path}", flush=True)
     for job, why in lost:
@@ -151,10 +151,3 @@ def run(todo, results, archive, total, args, client=None):
     if lost:
         print("run the same command again to run the lost ones", file=sys.stderr)
     return 1 if lost else 0
-
-
-def close(client):
-    cluster = client.cluster
-    client.close()
-    if cluster is not None:
-        cluster.close()

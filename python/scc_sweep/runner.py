@@ -67,6 +67,14 @@ def open_client(scheduler=None, workers=None, quiet=False):
     return client
 
 
+def close(client):
+    """Closes a client and the LocalCluster it started, if any."""
+    cluster = client.cluster
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
 def dashboard_link(client):
     services = client.scheduler_info(n_workers=0).get("services", {})
     return client.dashboard_link if "dashboard" in services else None

@@ -173,3 +173,47 @@ def test_values_only_the_fmu_can_judge_are_failed_rows_and_the_sweep_goes_on(tmp
     failed = got[("3", "0.002")]
     assert failed["status"] == "error" and "max_particles" in failed["message"]
     assert all(r["status"] == "ok" for k, r in got.items() if k != ("3", "0.002"))
+
+
+def test_the_map_has_three_panels_over_the_two_swept_inputs_with_the_mix_points(tmp_path):
+    out = tmp_path / "sweep"
+    result = cli("lbox", *COARSE, "--yield-stress", "10,100,200", "--viscosity", "5,60", "--end-time", "1.0",
+                 "--interval", "0.1", "--serial", "--quiet", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    fits = tmp_path / "fits.csv"
+    fits.write_text("key,status,mix,yield_stress,plastic_viscosity\na,ok,30C,40.0,20.0\nb,error,40C,,\n")
+    result = cli("plot", str(out), "--mixes-fit", str(fits))
+    assert result.returncode == 0, result.stderr
+    assert "6 runs, yield_stress x plastic_viscosity" in result.stdout
+    image = (out / "map.png").read_bytes()
+    assert image[:8] == b"\x89PNG\r\n\x1a\n" and len(image) > 20_000
+
+
+def test_the_map_asks_which_value_of_a_third_swept_input(tmp_path):
+    (tmp_path / "results.csv").write_text(
+        "key,status,yield_stress,plastic_viscosity,density,t200,t400,H2_H1\n"
+        + "".join(f"k{i},ok,{y},{v},{d},0.5,1.0,0.9\n" for i, (y, v, d) in
+                  enumerate((y, v, d) for y in (10, 20) for v in (5, 9) for d in (2300, 2350))))
+    result = cli("plot", str(tmp_path))
+    assert result.returncode != 0 and "--where" in result.stderr
+    assert cli("plot", str(tmp_path), "--where", "density=2300").returncode == 0
+
+
+def test_calibration_fits_mixes_as_tasks_or_says_the_library_lacks_the_fit(client, tmp_path):
+    from scc_sweep import calibrate, worker
+    from scc_sweep.archive import Archive
+
+    lib = Archive(FMU2).library()
+    argv = ["--fmu", str(FMU2), "--only", "30C,60C", "--out", str(tmp_path), "--quiet"]
+    if not worker.has_rheology_fit(lib):
+        result = cli("calibrate", *argv)
+        assert result.returncode == 2 and "has no scc_rheology_from_slump_flow" in result.stderr
+        pytest.skip("this libscc has no scc_rheology_from_slump_flow yet: checked the message only")
+    assert calibrate.main(argv, client=client) == 0
+    got = rows(tmp_path / "fits.csv")
+    assert [r["mix"] for r in sorted(got, key=lambda r: r["mix"])] == ["30C", "60C"]
+    for r in got:
+        assert r["status"] == "ok", r["message"]
+        assert float(r["yield_stress"]) > 0 and float(r["plastic_viscosity"]) > 0
+    again = cli("calibrate", *argv)
+    assert again.returncode == 0 and "0 to fit" in again.stdout
