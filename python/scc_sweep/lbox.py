@@ -87,8 +87,9 @@ def jobs(sweep, archive, done):
     for key, mix, values in sweep.runs():
         if key in done:
             continue
+        swept = [n for n in sweep.swept() if n != "mix"]
         label = " ".join(([mix] if mix else []) + [f"{n}={values[n]:g}" if isinstance(values[n], float)
-                                                   else f"{n}={values[n]}" for n in sweep.axes if n != "mix"])
+                                                   else f"{n}={values[n]}" for n in swept])
         out.append(runner.Job(key, label, {"mix": mix or "", **values, **sweep.settings()}, worker.lbox_task,
                               (archive.upload_name, values, sweep.end_time, sweep.interval, sweep.stop_at_rest)))
     return out
@@ -116,7 +117,8 @@ def main(argv, client=None):
         return 2
     todo = jobs(sweep, archive, results.done(args.retry_failed))
     total = len(sweep)
-    print(f"sweep: {total} runs ({' x '.join(f'{len(v)} {n}' for n, v in sweep.axes.items())}), "
+    shape = " x ".join(f"{len(sweep.axes[n])} {n}" for n in sweep.swept()) or "one point"
+    print(f"sweep: {total} runs ({shape}), "
           f"{total - len(todo)} already in {results.path}, {len(todo)} to run; {archive.version}, "
           f"{sweep.end_time:g} s simulated, step {sweep.interval:g} s", flush=True)
     (out / "sweep.json").write_text(json.dumps({

@@ -125,10 +125,12 @@ def plot(rows, x, y, out, fits=(), title=None):
         data = np.ma.masked_invalid(np.array(values))
         cmap = matplotlib.colormaps["viridis" if name != "H2_H1" else "RdYlGn"].copy()
         cmap.set_bad("#d0d0d0")
-        mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap,
-                             **({"vmin": 0.0, "vmax": max(1.0, data.max() if data.count() else 1.0)}
-                                if name == "H2_H1" else {}))
-        fig.colorbar(mesh, ax=ax, label=label + ("" if name == "H2_H1" else " (grey: not reached)"))
+        norm = None
+        if name == "H2_H1":  # red below the limit, green above it
+            top = max(1.0, float(data.max()) if data.count() else 1.0)
+            norm = matplotlib.colors.TwoSlopeNorm(vmin=0.0, vcenter=LIMIT, vmax=top)
+        mesh = ax.pcolormesh(xs, ys, data, shading="nearest", cmap=cmap, norm=norm)
+        fig.colorbar(mesh, ax=ax, label=label + (" (green: >= 0.80)" if name == "H2_H1" else " (grey: not reached)"))
         if len(xs) > 1 and len(ys) > 1 and ratio.count() > 3:
             lines = ax.contour(xs, ys, ratio, levels=[LIMIT], colors="black", linewidths=2)
             ax.clabel(lines, fmt={LIMIT: "H2/H1 = 0.80"}, fontsize=8)

@@ -150,6 +150,8 @@ def test_a_half_written_last_line_is_cut_and_its_run_done_again(tmp_path):
     (["--gate-lift-time", "0.02"], "shorter than 0.05 s"),
     (["--viscosity=-1,5"], "plastic_viscosity must be positive"),
     (["--end-time", "0"], "--end-time"),
+    (["--mix", "99C"], "unknown mix 99C"),
+    (["--mix", "30C", "--yield-stress", "10"], "--mix sets"),
 ])
 def test_bad_input_is_refused_before_any_task(tmp_path, args, message):
     result = cli("lbox", *COARSE, *args, "--out", str(tmp_path))
