@@ -19,7 +19,7 @@ export SCC_CBINDGEN := $(CBINDGEN)
 
 .PHONY: all build header demo test test-rust test-c test-c-sanitize test-python test-importer lint fmu \
 	bench clean \
-	validate-fmu memcheck-python libclang bare-clone
+	validate-fmu memcheck-python libclang bare-clone venv sweep-demo
 
 all: build
 
@@ -37,6 +37,16 @@ $(VENV)/.installed: tests/python/requirements.txt python/requirements.txt
 		-r python/requirements.txt
 	echo "$(CURDIR)/python" > "$$($(VPY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/scc_sweep.pth"
 	touch $@
+
+venv: $(VENV)/.installed
+
+## scc_sweep (docs/SWEEPS.md) on a LocalCluster: a 16-run grid of the 2D slice at 25 mm, then
+## its workability map, target/sweep-demo/map.png (about a minute on 2 cores).
+SWEEP_DEMO_OUT ?= target/sweep-demo
+sweep-demo: fmu $(VENV)/.installed
+	$(VPY) -m scc_sweep lbox --yield-stress 10:200:4 --viscosity 5:120:4 --dimension 2 --spacing 0.025 \
+		--interval 0.1 --out $(SWEEP_DEMO_OUT)
+	$(VPY) -m scc_sweep plot $(SWEEP_DEMO_OUT)
 
 ## Regenerate the committed C header from the Rust sources.
 header: $(CBINDGEN)

@@ -4,8 +4,11 @@
     .venv/bin/python tools/sweep_bench.py --end-time 0.2 --tiny 20
 
 1. The same sweep of L-box runs at the FMU's co-simulation settings (3D, its default 10 mm
-   spacing, two bars) twice: in this process one after another (`--serial`), then on a
-   LocalCluster of one single-threaded worker per core. Both rows are compared bit for bit.
+   spacing, two bars), serially in a fresh process (`--serial`: one run after another) with
+   libscc's rayon pool on one core and on every core (its default), then on a LocalCluster of
+   one single-threaded worker per core (RAYON_NUM_THREADS=1, the sweep's default). The rows of
+   all three are compared bit for bit. Rates count the runs' own wall time (serial) and the
+   sweep's elapsed time without the cluster's start (cluster).
 2. Tiny runs (2D, 25 mm, 10 ms simulated) on the same cluster: the time per task the
    cluster adds to the run's own wall time (submission, scheduling, transfer, result).
 """
@@ -13,6 +16,7 @@ import argparse
 import csv
 import os
 import pathlib
+import subprocess
 import sys
 import tempfile
 import time
@@ -49,10 +53,16 @@ def main(argv=None):
             "--end-time", "0.01", "--interval", "0.01", "--quiet"]
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start", flush=True)
 
-    serial = timed(full + ["--serial", "--out", str(tmp / "serial")])
-    serial_rows = rows(tmp / "serial" / "results.csv")
+    serial, serial_rows = {}, {}
+    for threads in (1, os.cpu_count()):
+        out = tmp / f"serial-{threads}"
+        env = dict(os.environ, RAYON_NUM_THREADS=str(threads), PYTHONPATH=str(ROOT / "python"))
+        subprocess.run([sys.executable, "-m", "scc_sweep", "lbox", *full, "--serial", "--out", str(out)],
+                       env=env, check=True, cwd=ROOT)
+        serial_rows[threads] = rows(out / "results.csv")
+        serial[threads] = sum(float(r["wall_s"]) for r in serial_rows[threads])
     started = time.perf_counter()
-    client = runner.open_client(workers=args.workers, quiet=True)
+    client = runner.open_client(workers=args.workers, quiet=True, threads_per_run=1)
     startup = time.perf_counter() - started
     try:
         cluster = timed(full + ["--out", str(tmp / "cluster")], client)
@@ -61,18 +71,21 @@ def main(argv=None):
     finally:
         runner.close(client)
     cluster_rows = {r["key"]: r for r in rows(tmp / "cluster" / "results.csv")}
-    same = all(all(r[c] == cluster_rows[r["key"]][c] for c in r
-                   if c not in ("wall_s", "worker", "finished_utc")) for r in serial_rows)
-    n = len(serial_rows)
-    run_wall = sum(float(r["wall_s"]) for r in serial_rows) / n
+    same = all(all(r[c] == cluster_rows[r["key"]][c] for c in r if c not in ("wall_s", "worker", "finished_utc"))
+               for runs in serial_rows.values() for r in runs)
+    n = len(cluster_rows)
+    run_wall = serial[1] / n
     tiny_rows = rows(tmp / "tiny-cluster" / "results.csv")
     tiny_wall = sum(float(r["wall_s"]) for r in tiny_rows) / len(tiny_rows)
     overhead = tiny_cluster * args.workers / len(tiny_rows) - tiny_wall
-    print(f"full runs: {n} x {args.end_time:g} s simulated, 3D, default spacing; mean run wall {run_wall:.1f} s")
-    print(f"| | wall, s | runs/h |\n|---|---:|---:|")
-    print(f"| serial (one process) | {serial:.1f} | {n / serial * 3600:.0f} |")
-    print(f"| LocalCluster, {args.workers} workers | {cluster:.1f} | {n / cluster * 3600:.0f} |")
-    print(f"speed-up {serial / cluster:.2f} on {args.workers} workers; rows bit for bit equal: {same}")
+    print(f"full runs: {n} x {args.end_time:g} s simulated, 3D, default spacing; one run on one core {run_wall:.1f} s")
+    print("| | wall, s | runs/h | against serial on 1 core |\n|---|---:|---:|---:|")
+    for threads, wall in serial.items():
+        print(f"| serial, rayon on {threads} core{'s' if threads > 1 else ''} | {wall:.1f} | {n / wall * 3600:.0f} | "
+              f"{serial[1] / wall:.2f} |")
+    print(f"| LocalCluster, {args.workers} workers x 1 core | {cluster:.1f} | {n / cluster * 3600:.0f} | "
+          f"{serial[1] / cluster:.2f} |")
+    print(f"rows bit for bit equal (serial 1 core, serial all cores, cluster): {same}")
     print(f"cluster start (LocalCluster + client): {startup:.1f} s; archive upload is in the cluster wall")
     print(f"tiny runs: {len(tiny_rows)}, mean run wall {1e3 * tiny_wall:.1f} ms; serial {tiny_serial:.2f} s, "
           f"cluster {tiny_cluster:.2f} s; overhead per task {1e3 * overhead:.1f} ms "

@@ -42,7 +42,9 @@ def build_parser():
     p.add_argument("--fmu", default=str(DEFAULT_FMU), help="the FMU archive whose libscc fits")
     p.add_argument("--out", required=True, help="folder of fits.csv")
     p.add_argument("--scheduler", help="a running Dask scheduler, tcp://HOST:8786 (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
+    p.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores / --threads-per-run)")
+    p.add_argument("--threads-per-run", type=int, default=1,
+                   help="cores one run of a LocalCluster worker uses (RAYON_NUM_THREADS; default 1)")
     p.add_argument("--serial", action="store_true", help="no Dask: fit in this process")
     p.add_argument("--retry-failed", action="store_true")
     p.add_argument("--quiet", action="store_true")
@@ -80,7 +82,7 @@ def main(argv, client=None):
     started = time.monotonic()
     try:
         if own:
-            client = runner.open_client(args.scheduler, args.workers, args.quiet)
+            client = runner.open_client(args.scheduler, args.workers, args.quiet, args.threads_per_run)
         if client is not None:
             runner.send_archive(client, archive, remote=bool(args.scheduler))
         lost = runner.execute(jobs, results, progress, archive, client)

@@ -38,7 +38,9 @@ def build_parser(md):
     p.add_argument("--interval", type=float, help="communication step, s (default: the FMU's step)")
     p.add_argument("--no-stop-at-rest", action="store_true", help="run to the end time even at rest")
     p.add_argument("--scheduler", help="a running Dask scheduler, tcp://HOST:8786 (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
+    p.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores / --threads-per-run)")
+    p.add_argument("--threads-per-run", type=int, default=1,
+                   help="cores one run of a LocalCluster worker uses (RAYON_NUM_THREADS; default 1)")
     p.add_argument("--serial", action="store_true", help="no Dask: run in this process, one after another")
     p.add_argument("--retry-failed", action="store_true", help="run again the runs recorded as failed")
     p.add_argument("--max-runs", type=int, default=spec.DEFAULT_MAX_RUNS, help="refuse larger sweeps")
@@ -135,7 +137,7 @@ def run(todo, results, archive, total, args, client=None):
     started = time.monotonic()
     try:
         if own:
-            client = runner.open_client(args.scheduler, args.workers, args.quiet)
+            client = runner.open_client(args.scheduler, args.workers, args.quiet, args.threads_per_run)
         if client is not None:
             runner.send_archive(client, archive, remote=bool(args.scheduler))
         lost = runner.execute(todo, results, progress, archive, client)

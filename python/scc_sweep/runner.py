@@ -44,19 +44,24 @@ def machine_workers():
         return os.cpu_count() or 1
 
 
-def open_client(scheduler=None, workers=None, quiet=False):
+def open_client(scheduler=None, workers=None, quiet=False, threads_per_run=1):
     """A Dask client on the given scheduler, or on a new LocalCluster of `workers` processes
-    of one thread each (the machine's cores by default). Prints the dashboard's address when
-    there is one (Dask serves it when bokeh is installed)."""
+    of one Dask thread each (the machine's cores / `threads_per_run` by default). libscc's SPH
+    runs on a rayon thread pool of every core unless told otherwise, so the LocalCluster's
+    workers get RAYON_NUM_THREADS = `threads_per_run`: the cores go to parallel runs instead of
+    being oversubscribed. Prints the dashboard's address when there is one (Dask serves it
+    when bokeh is installed)."""
     from distributed import Client, LocalCluster
 
     has_bokeh = importlib.util.find_spec("bokeh") is not None
     if scheduler:
         client = Client(scheduler, timeout="30s")
     else:
-        cluster = LocalCluster(n_workers=workers or machine_workers(), threads_per_worker=1,
-                               processes=True, dashboard_address=":8787" if has_bokeh else None,
-                               silence_logs=logging.ERROR)
+        threads_per_run = max(1, int(threads_per_run))
+        cluster = LocalCluster(n_workers=workers or max(1, machine_workers() // threads_per_run),
+                               threads_per_worker=1, processes=True,
+                               dashboard_address=":8787" if has_bokeh else None,
+                               silence_logs=logging.ERROR, env={"RAYON_NUM_THREADS": str(threads_per_run)})
         client = Client(cluster)
     if not quiet:
         n = len(client.scheduler_info(n_workers=-1)["workers"])

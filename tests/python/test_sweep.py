@@ -28,7 +28,7 @@ SWEEP_ENV = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
 @pytest.fixture(scope="module")
 def client():
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40)
+                           silence_logs=40, env={"RAYON_NUM_THREADS": "1"})
     c = Client(cluster)
     yield c
     c.close()
