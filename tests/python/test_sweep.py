@@ -56,7 +56,8 @@ def serial_outputs(values, end_time, interval):
 def test_rows_from_the_cluster_equal_serial_fmpy_runs_bit_for_bit(client, tmp_path):
     argv = COARSE + ["--yield-stress", "10,60", "--viscosity", "5,30", "--end-time", "0.5", "--interval", "0.1",
                      "--no-stop-at-rest", "--out", str(tmp_path)]
-    assert lbox.main(argv, client=client) == 0
+    # as a user reaches a running cluster: the archive and the package are uploaded to it
+    assert lbox.main(argv + ["--scheduler", client.scheduler.address]) == 0
     got = rows(tmp_path / "results.csv")
     assert len(got) == 4 and len({r["key"] for r in got}) == 4
     assert len({r["worker"] for r in got}) == 2, "both workers ran some"
