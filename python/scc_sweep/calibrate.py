@@ -86,7 +86,7 @@ def main(argv, client=None):
         if client is not None:
             runner.send_archive(client, archive, remote=bool(args.scheduler))
         lost = runner.execute(jobs, results, progress, archive, client)
-    except runner.Interrupted:
+    except (runner.Interrupted, KeyboardInterrupt):
         print(f"\nstopped; run the same command again to go on ({results.path})", file=sys.stderr)
         return 130
     finally:

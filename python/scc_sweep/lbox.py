@@ -141,7 +141,7 @@ def run(todo, results, archive, total, args, client=None):
         if client is not None:
             runner.send_archive(client, archive, remote=bool(args.scheduler))
         lost = runner.execute(todo, results, progress, archive, client)
-    except runner.Interrupted:
+    except (runner.Interrupted, KeyboardInterrupt):
         print(f"\nstopped: {progress.done} runs finished in this start, {total - progress.already - progress.done} "
               f"left; run the same command again to go on ({results.path})", file=sys.stderr)
         return 130

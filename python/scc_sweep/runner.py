@@ -17,7 +17,6 @@ import pathlib
 import tempfile
 import zipfile
 
-from . import worker
 
 
 @dataclasses.dataclass

@@ -12,7 +12,6 @@ import pathlib
 import socket
 import tempfile
 import time
-import traceback
 
 # The FMI status names, for messages (fmi2OK .. fmi2Pending).
 STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
@@ -189,7 +188,7 @@ def fit_mix(folder, md, spread, t500, density):
             row["plastic_viscosity"] = out.plastic_viscosity
     except Exception as error:
         row["status"] = "error"
-        row["message"] = f"{type(error).__name__}: {error}\n{traceback.format_exc(limit=2)}".strip()
+        row["message"] = f"{type(error).__name__}: {error}"
     row["wall_s"] = time.perf_counter() - started
     row["worker"] = where()
     return row
