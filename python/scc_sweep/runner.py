@@ -18,7 +18,6 @@ import tempfile
 import zipfile
 
 
-
 @dataclasses.dataclass
 class Job:
     """One task: its row key, a label for progress lines, the inputs its row records, and
