@@ -77,7 +77,7 @@ def main(argv, client=None):
           f"{len(jobs)} to fit; {archive.version}", flush=True)
     if not jobs:
         return 0
-    progress = Progress(len(tests), len(tests) - len(jobs), quiet=args.quiet)
+    progress = Progress(len(tests), len(tests) - len(jobs), quiet=args.quiet, unit="fits")
     own = client is None and not args.serial
     started = time.monotonic()
     try:

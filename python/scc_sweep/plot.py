@@ -137,10 +137,11 @@ def plot(rows, x, y, out, fits=(), title=None):
         for r in failed:
             ax.plot(number(r[x]), number(r[y]), "x", color="red", markersize=7)
         if fits and {x, y} == {"yield_stress", "plastic_viscosity"}:
-            for mix, tau, eta in fits:
+            for i, (mix, tau, eta) in enumerate(fits):
                 px, py = (tau, eta) if x == "yield_stress" else (eta, tau)
                 ax.plot(px, py, "o", markerfacecolor="white", markeredgecolor="black", markersize=7)
-                ax.annotate(mix, (px, py), textcoords="offset points", xytext=(5, 4), fontsize=8)
+                ax.annotate(mix, (px, py), textcoords="offset points", xytext=(6, 4 if i % 2 == 0 else -11),
+                            fontsize=8)  # alternate above/below: neighbours' labels stay apart
         for axis, values, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
             if is_geometric(values):
                 setter("log")

@@ -21,7 +21,8 @@ class Progress:
     The rate counts the runs finished since this start; the time left is the runs still to
     do at that rate."""
 
-    def __init__(self, total, already=0, stream=sys.stdout, quiet=False, min_interval=1.0):
+    def __init__(self, total, already=0, stream=sys.stdout, quiet=False, min_interval=1.0, unit="runs"):
+        self.unit = unit
         self.total = total
         self.already = already
         self.done = 0
@@ -56,6 +57,6 @@ class Progress:
         if status != "ok":
             status += ": " + str(row.get("message", ""))[:160]
         print(f"[{n:>{len(str(self.total))}}/{self.total}] {100 * n / self.total:5.1f} %  "
-              f"{'?' if rate is None else f'{rate:.0f}'} runs/h  left {duration(self.left_s())}  "
+              f"{'?' if rate is None else f'{rate:.0f}'} {self.unit}/h  left {duration(self.left_s())}  "
               f"failed {self.failed}  | {label} {row.get('wall_s', 0):.1f} s {status}",
               file=self.stream, flush=True)

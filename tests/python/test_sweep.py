@@ -206,17 +206,38 @@ def test_calibration_fits_mixes_as_tasks_or_says_the_library_lacks_the_fit(clien
     from scc_sweep import calibrate, worker
     from scc_sweep.archive import Archive
 
-    lib = Archive(FMU2).library()
+    archive = Archive(FMU2)
     argv = ["--fmu", str(FMU2), "--only", "30C,60C", "--out", str(tmp_path), "--quiet"]
-    if not worker.has_rheology_fit(lib):
+    if not worker.has_rheology_fit(archive.library()):
         result = cli("calibrate", *argv)
         assert result.returncode == 2 and "has no scc_rheology_from_slump_flow" in result.stderr
-        pytest.skip("this libscc has no scc_rheology_from_slump_flow yet: checked the message only")
+        pytest.skip("this libscc has no scc_rheology_from_slump_flow: checked the message only")
     assert calibrate.main(argv, client=client) == 0
-    got = rows(tmp_path / "fits.csv")
-    assert [r["mix"] for r in sorted(got, key=lambda r: r["mix"])] == ["30C", "60C"]
-    for r in got:
+    got = {r["mix"]: r for r in rows(tmp_path / "fits.csv")}
+    assert sorted(got) == ["30C", "60C"]
+    for mix, r in got.items():
         assert r["status"] == "ok", r["message"]
-        assert float(r["yield_stress"]) > 0 and float(r["plastic_viscosity"]) > 0
+        # the same fit in this process, through the same library: equal to the last bit
+        expected = worker.fit_mix(archive.folder, archive.md, float(r["spread"]), float(r["t500"]),
+                                  float(r["density"]))
+        assert (float(r["yield_stress"]), float(r["plastic_viscosity"])) == (
+            expected["yield_stress"], expected["plastic_viscosity"])
+        assert 0 < float(r["yield_stress"]) < 200 and 0 < float(r["plastic_viscosity"]) < 200
+    assert got["30C"]["spread"] == "0.655" and got["30C"]["t500"] == "0.81"
     again = cli("calibrate", *argv)
     assert again.returncode == 0 and "0 to fit" in again.stdout
+
+
+def test_a_mix_the_fit_refuses_is_a_failed_row_and_the_others_are_fitted(tmp_path):
+    from scc_sweep import worker
+    from scc_sweep.archive import Archive
+
+    if not worker.has_rheology_fit(Archive(FMU2).library()):
+        pytest.skip("this libscc has no scc_rheology_from_slump_flow")
+    mixes = tmp_path / "mixes.csv"
+    mixes.write_text("mix,slump_spread_mm,t500_s,density_kg_m3\nstiff,450,2.0,2300\nfluid,680,1.2,2310\n")
+    result = cli("calibrate", "--fmu", str(FMU2), "--mixes", str(mixes), "--serial", "--out", str(tmp_path / "c"))
+    assert result.returncode == 0, result.stderr
+    got = {r["mix"]: r for r in rows(tmp_path / "c" / "fits.csv")}
+    assert got["stiff"]["status"] == "error" and "returned" in got["stiff"]["message"]
+    assert got["fluid"]["status"] == "ok" and float(got["fluid"]["yield_stress"]) > 0
