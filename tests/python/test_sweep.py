@@ -105,7 +105,8 @@ def test_a_worker_killed_mid_sweep_loses_no_run_and_duplicates_none(client, tmp_
         (y, v) for y in (10.0, 30.0, 60.0) for v in (5.0, 20.0)}
 
 
-def test_an_interrupted_sweep_started_again_runs_only_what_is_missing(tmp_path):
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "killed-client"])
+def test_an_interrupted_sweep_started_again_runs_only_what_is_missing(tmp_path, stop):
     argv = ["lbox"] + COARSE + ["--yield-stress", "10:60:3", "--viscosity", "5,20", "--end-time", "1.0",
                                 "--interval", "0.1", "--workers", "1", "--out", str(tmp_path)]
     path = tmp_path / "results.csv"
@@ -114,10 +115,13 @@ def test_an_interrupted_sweep_started_again_runs_only_what_is_missing(tmp_path):
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and not (path.exists() and len(rows(path)) >= 2):
         time.sleep(0.05)
-    process.send_signal(signal.SIGINT)
+    process.send_signal(stop)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130, err
-    assert "run the same command again" in err
+    if stop == signal.SIGINT:
+        assert process.returncode == 130, err
+        assert "run the same command again" in err
+    else:
+        assert process.returncode == -signal.SIGKILL
     before = rows(path)
     assert 2 <= len(before) < 6
     again = cli(*argv[:-4], "--workers", "2", "--out", str(tmp_path))
