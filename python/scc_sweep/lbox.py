@@ -113,7 +113,7 @@ def main(argv, client=None):
         sweep = make_sweep(args, archive)
         preflight(archive, sweep)
         out = pathlib.Path(args.out)
-        results = ResultsFile(out / "results.csv", columns(archive.md))
+        results = ResultsFile(out / "results.csv", columns(archive.md), create=not args.dry_run)
     except (spec.SpecError, ValueError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
@@ -123,11 +123,11 @@ def main(argv, client=None):
     print(f"sweep: {total} runs ({shape}), "
           f"{total - len(todo)} already in {results.path}, {len(todo)} to run; {archive.version}, "
           f"{sweep.end_time:g} s simulated, step {sweep.interval:g} s", flush=True)
+    if args.dry_run or not todo:
+        return 0
     (out / "sweep.json").write_text(json.dumps({
         "command": "python -m scc_sweep lbox " + " ".join(argv), "axes": sweep.axes,
         "settings": sweep.settings(), "fmu": archive.version, "fmu_sha256": archive.sha256}, indent=1))
-    if args.dry_run or not todo:
-        return 0
     return run(todo, results, archive, total, args, client)
 
 

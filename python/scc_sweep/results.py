@@ -16,13 +16,13 @@ DONE = ("ok", "error")
 class ResultsFile:
     """Appends rows to `path` under a fixed header; knows the keys already there."""
 
-    def __init__(self, path, columns):
+    def __init__(self, path, columns, create=True):
         self.path = pathlib.Path(path)
         self.columns = list(columns)
         self.rows = {}
         if self.path.exists() and self.path.stat().st_size > 0:
             self._load()
-        else:
+        elif create:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             with open(self.path, "w", newline="") as f:
                 csv.writer(f).writerow(self.columns)
