@@ -42,7 +42,7 @@ def timed(argv, client=None):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--end-time", type=float, default=0.5, help="simulated s of each full-resolution run")
+    p.add_argument("--end-time", type=float, default=0.3, help="simulated s of each full-resolution run")
     p.add_argument("--tiny", type=int, default=40, help="tiny runs for the overhead")
     p.add_argument("--workers", type=int, default=runner.machine_workers())
     args = p.parse_args(argv)
