@@ -31,8 +31,8 @@ def build_parser(md):
                    help="any input or parameter by its FMU name")
     p.add_argument("--mix", help="built-in mixes (30C,60C or all): each sets yield_stress, "
                                  "plastic_viscosity and density")
-    p.add_argument("--mix-yield", choices=mixes_mod.YIELD_SOURCES, default="slump",
-                   help="a mix's yield stress: from its slump spread (default) or Table 7.1")
+    p.add_argument("--mix-yield", choices=mixes_mod.YIELD_SOURCES, default="fit",
+                   help="a mix's rheology: fitted to its slump test (default), tau_y from its spread with Table 7.1's eta, or Table 7.1")
     p.add_argument("--mixes-file", default=str(mixes_mod.MIXES_CSV), help=argparse.SUPPRESS)
     p.add_argument("--end-time", type=float, help="simulated seconds (default: the FMU's stop time)")
     p.add_argument("--interval", type=float, help="communication step, s (default: the FMU's step)")
