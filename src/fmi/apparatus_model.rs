@@ -115,22 +115,7 @@ impl<A: Apparatus> ApparatusFmu<A> {
     /// Applies one value to the configuration, checking what it can alone (type, sign);
     /// [`CoSimModel::set_all`] validates the whole configuration after.
     fn apply(&mut self, reference: u32, value: Value) -> Result<()> {
-        let setting = A::settings().iter().find(|s| s.id == reference).ok_or_else(|| {
-            Error::InvalidArgument(format!("value reference {reference} cannot be set"))
-        })?;
-        // Every real setting is a physical quantity. A NaN or infinity is refused here, value
-        // by value: validating the whole configuration afterwards would miss one that a later
-        // value for the same reference in the same call overwrote.
-        if let Value::Real(x) = value
-            && !x.is_finite()
-        {
-            return Err(Error::InvalidArgument(format!(
-                "{} = {x} is not a finite number",
-                setting.name
-            )));
-        }
-        (setting.set)(&mut self.config, value)?;
-        if setting.causality == Causality::Input {
+        if apply_to::<A>(&mut self.config, reference, value)?.causality == Causality::Input {
             self.inputs_changed = true;
         }
         Ok(())
@@ -142,6 +127,28 @@ impl<A: Apparatus> ApparatusFmu<A> {
             None => A::unstarted(self.time),
         }
     }
+}
+
+/// Writes one value into `config` and returns its setting. Every real setting is a physical
+/// quantity: a NaN or infinity is refused here, value by value.
+fn apply_to<A: Apparatus>(
+    config: &mut A::Config,
+    reference: u32,
+    value: Value,
+) -> Result<&'static crate::apparatus::Setting<A::Config>> {
+    let setting = A::settings().iter().find(|s| s.id == reference).ok_or_else(|| {
+        Error::InvalidArgument(format!("value reference {reference} cannot be set"))
+    })?;
+    if let Value::Real(x) = value
+        && !x.is_finite()
+    {
+        return Err(Error::InvalidArgument(format!(
+            "{} = {x} is not a finite number",
+            setting.name
+        )));
+    }
+    (setting.set)(config, value)?;
+    Ok(setting)
 }
 
 impl<A: Apparatus> CoSimModel for ApparatusFmu<A> {
@@ -167,10 +174,19 @@ impl<A: Apparatus> CoSimModel for ApparatusFmu<A> {
         // together and the configuration validated once, by the same check every interface
         // uses, so no value is accepted here that the run would refuse later, and the order
         // of the values in one call does not matter.
+        // Each value must also be acceptable on its own, applied to the configuration as it
+        // was before the call: a call naming one variable twice would otherwise let a valid
+        // later value hide an invalid earlier one (found by the fmpy state machine:
+        // setReal([vr, vr], [0.0, 9.0]) for the plastic viscosity).
         let before = (self.config.clone(), self.inputs_changed);
         let result = values
             .iter()
-            .try_for_each(|&(reference, value)| self.apply(reference, value))
+            .try_for_each(|&(reference, value)| {
+                let mut alone = before.0.clone();
+                apply_to::<A>(&mut alone, reference, value)?;
+                A::validate(&alone)?;
+                self.apply(reference, value)
+            })
             .and_then(|()| A::validate(&self.config));
         if result.is_err() {
             (self.config, self.inputs_changed) = before;
@@ -298,16 +314,19 @@ mod tests {
     use super::*;
     use crate::lbox::LboxApparatus;
 
-    /// A set naming one variable twice, a NaN first, is refused whole (found by the
-    /// hypothesis state machine of tests/python: the valid last value used to hide the NaN).
+    /// A set naming one variable twice, a bad value first, is refused whole (found by the
+    /// hypothesis state machine of tests/python: the valid last value used to hide it).
     #[test]
-    fn a_nan_hidden_behind_a_later_value_of_the_same_variable_is_refused() {
+    fn a_bad_value_hidden_behind_a_later_value_of_the_same_variable_is_refused() {
         let mut model = ApparatusFmu::<LboxApparatus>::factory();
         let vr = crate::fmi::served::value_reference("SccLBox", "yield_stress").unwrap();
         let before = model.get(vr);
         let refused = model.set_all(&[(vr, Value::Real(f64::NAN)), (vr, Value::Real(10.0))]);
         assert!(refused.unwrap_err().message().contains("not a finite number"));
         assert_eq!(model.get(vr), before, "nothing of a refused set is applied");
+        let eta = crate::fmi::served::value_reference("SccLBox", "plastic_viscosity").unwrap();
+        let refused = model.set_all(&[(eta, Value::Real(0.0)), (eta, Value::Real(9.0))]);
+        assert!(refused.unwrap_err().message().contains("plastic_viscosity"));
         model.set_all(&[(vr, Value::Real(1.0)), (vr, Value::Real(10.0))]).unwrap();
         assert_eq!(model.get(vr), Value::Real(10.0), "the last of two valid values wins");
     }
