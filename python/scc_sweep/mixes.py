@@ -4,6 +4,7 @@ import ctypes
 import pathlib
 
 from .spec import SpecError
+from .worker import rheology_from_slump_flow
 
 MIXES_CSV = pathlib.Path(__file__).resolve().parents[2] / "data" / "lbox_c_mixes.csv"
 
@@ -33,26 +34,15 @@ def yield_stress_from_slump(lib, spread_m, density):
     return tau.value
 
 
-class _Rheology(ctypes.Structure):
-    _fields_ = [("yield_stress", ctypes.c_double), ("plastic_viscosity", ctypes.c_double)]
-
-
-def rheology_from_slump_flow(lib, spread_m, t500_s, density):
-    fn = lib.scc_rheology_from_slump_flow
-    fn.argtypes = [ctypes.c_double] * 3 + [ctypes.POINTER(_Rheology)]
-    fn.restype = ctypes.c_int
-    out = _Rheology()
-    if fn(spread_m, t500_s, density, ctypes.byref(out)) != 0:
-        raise SpecError(f"scc_rheology_from_slump_flow: {lib.scc_last_error().decode()}")
-    return out.yield_stress, out.plastic_viscosity
-
-
 def mix_values(lib, row, source):
     """The FMU inputs one mix sets: yield stress, plastic viscosity, density."""
     density = float(row["density_kg_m3"])
     if source == "fit":
-        tau, eta = rheology_from_slump_flow(
-            lib, float(row["slump_spread_mm"]) * 1e-3, float(row["t500_s"]), density)
+        try:
+            tau, eta = rheology_from_slump_flow(
+                lib, float(row["slump_spread_mm"]) * 1e-3, float(row["t500_s"]), density)
+        except RuntimeError as refused:
+            raise SpecError(str(refused)) from None
         return {"yield_stress": tau, "plastic_viscosity": eta, "density": density}
     if source == "slump":
         tau = yield_stress_from_slump(lib, float(row["slump_spread_mm"]) * 1e-3, density)

@@ -167,25 +167,32 @@ def has_rheology_fit(lib):
     return hasattr(lib, RHEOLOGY_FUNCTION)
 
 
+def rheology_from_slump_flow(lib, spread, t500, density):
+    """(tau_y Pa, eta Pa s) from `lib`'s fit of one slump-flow test; RuntimeError with the
+    library's message when it refuses."""
+    if not has_rheology_fit(lib):
+        raise RuntimeError(f"the FMU's library has no {RHEOLOGY_FUNCTION}")
+    fn = getattr(lib, RHEOLOGY_FUNCTION)
+    fn.argtypes = [ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.POINTER(SccRheology)]
+    fn.restype = ctypes.c_int
+    out = SccRheology()
+    status = fn(float(spread), float(t500), float(density), ctypes.byref(out))
+    if status != 0:
+        raise RuntimeError(f"{RHEOLOGY_FUNCTION} returned {status}: {lib.scc_last_error().decode()}")
+    return out.yield_stress, out.plastic_viscosity
+
+
 def fit_mix(folder, md, spread, t500, density):
     """(tau_y, eta) of one mix from its slump flow: spread (m), t500 (s), density (kg/m^3)."""
     started = time.perf_counter()
     row = {"yield_stress": None, "plastic_viscosity": None, "status": "ok", "message": ""}
     try:
         lib = fmu_library(folder, md)
-        if not has_rheology_fit(lib):
-            raise RuntimeError(f"the FMU's library has no {RHEOLOGY_FUNCTION}")
-        fn = getattr(lib, RHEOLOGY_FUNCTION)
-        fn.argtypes = [ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.POINTER(SccRheology)]
-        fn.restype = ctypes.c_int
-        out = SccRheology()
-        status = fn(float(spread), float(t500), float(density), ctypes.byref(out))
-        if status != 0:
-            row["status"] = "error"
-            row["message"] = f"{RHEOLOGY_FUNCTION} returned {status}: {lib.scc_last_error().decode()}"
-        else:
-            row["yield_stress"] = out.yield_stress
-            row["plastic_viscosity"] = out.plastic_viscosity
+        try:
+            row["yield_stress"], row["plastic_viscosity"] = rheology_from_slump_flow(
+                lib, spread, t500, density)
+        except RuntimeError as refused:
+            row["status"], row["message"] = "error", str(refused)
     except Exception as error:
         row["status"] = "error"
         row["message"] = f"{type(error).__name__}: {error}"
