@@ -372,24 +372,21 @@ struct ReferenceRun {
     volume_error: f64,
 }
 
-/// The reference scene's particles: the cube, 5 cm from the end wall, in the closed box.
+/// The reference scene's particles: the cube, 5 cm from the end wall, in the closed box
+/// (`scc::sph::scene::cases::reference_dam_break`, which `scc sph dam-break` runs).
 fn reference_scene_build(
     spec: &ReferenceScene,
     fluid: Fluid,
     walls: scc::sph::Body<3>,
 ) -> Scene<3> {
-    let spacing = spec.spacing;
-    let mut scene = Scene::<3>::new(spacing, fluid).unwrap();
-    let walls = scene.add_body(walls).unwrap();
-    let v = |x: f64, y: f64, z: f64| scc::sph::Vector::<3>::new(x, y, z);
-    // 39 layers per side at 25 mm: a cube of 0.975 m edge, 5 cm from the end wall x = 0.
-    let edge = spec.layers as f64 * spacing;
-    let (y0, z0) = if spec.centred { (0.5 * (1.5 - edge), 0.05) } else { (0.0, 0.0) };
-    scene.fluid_box(v(0.05, y0, z0), v(0.05 + edge, y0 + edge, z0 + edge)).unwrap();
-    // Closed, like SPlisHSPlasH's DamBreakModel box: a corner jet at the back and side walls
-    // throws spray at 11 m/s from t = 0.28 s, which would leave an open box's domain.
-    scene.container(walls, v(0.0, 0.0, 0.0), v(4.0, 1.5, 3.0), 3, false).unwrap();
-    scene
+    scc::sph::scene::cases::reference_dam_break(
+        spec.spacing,
+        spec.layers,
+        spec.centred,
+        fluid,
+        walls,
+    )
+    .unwrap()
 }
 
 fn reference_scene(

@@ -912,7 +912,8 @@ double scc_characteristic_length(double e_modulus, double g_F, double f_t);
 
 /**
  * Fills `out` with the defaults: the standard apparatus with two bars, 12.0 litres of mix
- * 60C (eta 9 Pa s, density 2310 kg/m^3), 10 mm particles, 3D, no aggregates. NULL is ignored.
+ * 60C as its slump test fits it (tau_y 32.4 Pa, eta 34.0 Pa s, density 2310 kg/m^3), 10 mm
+ * particles, 3D, no aggregates. NULL is ignored.
  */
 void scc_lbox_config_default(struct SccLboxConfig *out);
 

@@ -158,9 +158,15 @@ impl Engine {
         on_engine!(self, s => s.kinetic_energy())
     }
 
-    /// Relative change of fluid volume since the start.
-    pub fn volume_error(&self) -> Result<f64> {
-        on_engine!(self, s => s.volume_error())
+    /// The engine's work so far (steps, CG iterations, stage times).
+    pub fn work(&self) -> crate::sph::Work {
+        on_engine!(self, s => *s.work())
+    }
+
+    /// Relative change of fluid volume since the start, as the last step measured it
+    /// ([`Simulation::last_volume_error`]: one step behind, at no cost).
+    pub fn volume_error(&self) -> f64 {
+        on_engine!(self, s => s.last_volume_error())
     }
 
     /// Steps to `end` while `keep_going` says so ([`Simulation::advance_while`]).

@@ -12,6 +12,7 @@
 //! Adding an apparatus: a folder with its configuration, scene ([`engine::SceneSource`]),
 //! measurements and tables, an `impl Apparatus`, and one line in [`REGISTRY`].
 
+pub mod batch;
 pub mod control;
 mod dimension;
 pub mod engine;

@@ -267,7 +267,8 @@ impl From<&LboxObservation> for SccLboxObservation {
 }
 
 /// Fills `out` with the defaults: the standard apparatus with two bars, 12.0 litres of mix
-/// 60C (eta 9 Pa s, density 2310 kg/m^3), 10 mm particles, 3D, no aggregates. NULL is ignored.
+/// 60C as its slump test fits it (tau_y 32.4 Pa, eta 34.0 Pa s, density 2310 kg/m^3), 10 mm
+/// particles, 3D, no aggregates. NULL is ignored.
 #[unsafe(no_mangle)]
 pub extern "C" fn scc_lbox_config_default(out: *mut SccLboxConfig) {
     let _ = guard("scc_lbox_config_default", || {

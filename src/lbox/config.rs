@@ -272,7 +272,8 @@ pub struct LboxObservation {
     pub agg_section: [f64; 4],
     /// Kinetic energy of the fluid, J (J/m in a 2D slice).
     pub kinetic_energy: f64,
-    /// Relative change of fluid volume since release.
+    /// Relative change of fluid volume since release, as the last step measured it (one
+    /// step behind the sample; measuring it afresh cost a fifth of a run).
     pub volume_error: f64,
     /// Fraction of the opening the gate's lower edge has cleared: 0 closed, 1 fully open.
     pub gate_open_fraction: f64,

@@ -180,7 +180,8 @@ pub struct SlumpObservation {
     pub centre_height: f64,
     /// Kinetic energy of the whole sample (the simulated part scaled up), J.
     pub kinetic_energy: f64,
-    /// Relative change of fluid volume since release.
+    /// Relative change of fluid volume since release, as the last step measured it (one
+    /// step behind the sample).
     pub volume_error: f64,
     /// Concrete run off the plate, as a fraction of the sample.
     pub spilled_fraction: f64,

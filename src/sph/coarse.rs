@@ -265,17 +265,15 @@ mod tests {
         let (positions, list, active, diagonal) = column();
         let n = positions.len();
         let shift = 1e-6;
-        let apply = |p: &[f64], out: &mut [f64]| {
-            for i in 0..n {
-                out[i] = if active[i] {
-                    shift * diagonal[i] * p[i]
-                        + list
-                            .fluid_pairs(i)
-                            .map(|k| list.laplacian[k] * (p[i] - p[list.index[k] as usize]))
-                            .sum::<f64>()
-                } else {
-                    0.0
-                };
+        let apply = |i: usize, p: &[f64]| {
+            if active[i] {
+                shift * diagonal[i] * p[i]
+                    + list
+                        .fluid_pairs(i)
+                        .map(|k| list.laplacian[k] * (p[i] - p[list.index[k] as usize]))
+                        .sum::<f64>()
+            } else {
+                0.0
             }
         };
         // A hydrostatic-like source: the smooth field Jacobi is slowest on.

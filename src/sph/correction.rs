@@ -78,12 +78,13 @@ pub fn compute<const D: usize>(
             for k in list.pairs(i) {
                 let r = list.offset[k];
                 let f = list.gradient[k];
-                density += list.kernel[k];
+                let w = list.kernel_value(k);
+                density += w;
                 if k < list.wall_start[i] {
-                    fluid_density += list.kernel[k];
+                    fluid_density += w;
                 }
                 moment -= (r * r.transpose()) * f;
-                let ratio = list.kernel[k] / kernel_at_spacing;
+                let ratio = w / kernel_at_spacing;
                 let ratio2 = ratio * ratio;
                 concentration += r * (f * (1.0 + 0.2 * ratio2 * ratio2));
             }

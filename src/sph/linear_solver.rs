@@ -85,32 +85,56 @@ fn dot<T: Unknown>(a: &[T], b: &[T]) -> f64 {
     sum_over(a.len(), |i| a[i].dot(&b[i]))
 }
 
-/// Solves `A x = b` from the initial guess in `x` (warm start). `apply(p, out)` writes `A p`;
+/// Rows of the operator per parallel task of the product: small enough that a scene of a
+/// thousand particles still runs on both threads, fixed so the sums do not depend on the
+/// thread count.
+const ROWS: usize = 128;
+
+/// `out = A p` by rows, and `p . A p` summed in fixed chunks: the product and the curvature
+/// of a CG iteration in one pass (one read of `out` and one parallel region fewer).
+fn apply_dot<T: Unknown>(row: &(impl Fn(usize, &[T]) -> T + Sync), p: &[T], out: &mut [T]) -> f64 {
+    let partial: Vec<f64> = out
+        .par_chunks_mut(ROWS)
+        .enumerate()
+        .map(|(c, out)| {
+            let mut sum = 0.0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let i = c * ROWS + k;
+                *o = row(i, p);
+                sum += p[i].dot(o);
+            }
+            sum
+        })
+        .collect();
+    partial.iter().sum()
+}
+
+/// Solves `A x = b` from the initial guess in `x` (warm start). `row(i, p)` is `(A p)_i`;
 /// `inverse_diagonal` is the Jacobi preconditioner (a zero entry freezes that unknown at its
 /// initial value, which is how Dirichlet rows are kept out of the iteration).
 pub fn conjugate_gradient<T: Unknown>(
-    apply: impl Fn(&[T], &mut [T]) + Sync,
+    row: impl Fn(usize, &[T]) -> T + Sync,
     inverse_diagonal: &[T],
     b: &[T],
     x: &mut [T],
     tolerance: f64,
     max_iterations: usize,
 ) -> SolveReport {
-    solve(apply, Preconditioner::Jacobi(inverse_diagonal), b, x, tolerance, max_iterations)
+    solve(row, Preconditioner::Jacobi(inverse_diagonal), b, x, tolerance, max_iterations)
 }
 
 /// Solves `A x = b` from the initial guess in `x` with a general symmetric positive definite
 /// preconditioner: `precondition(r, z)` writes `z = M^-1 r`. Unknowns with a zero row in
 /// `M^-1` keep their initial value, as with [`conjugate_gradient`].
 pub fn preconditioned_conjugate_gradient<T: Unknown>(
-    apply: impl Fn(&[T], &mut [T]) + Sync,
+    row: impl Fn(usize, &[T]) -> T + Sync,
     precondition: impl Fn(&[T], &mut [T]),
     b: &[T],
     x: &mut [T],
     tolerance: f64,
     max_iterations: usize,
 ) -> SolveReport {
-    solve(apply, Preconditioner::General(&precondition), b, x, tolerance, max_iterations)
+    solve(row, Preconditioner::General(&precondition), b, x, tolerance, max_iterations)
 }
 
 /// How `z = M^-1 r` is formed.
@@ -124,7 +148,7 @@ enum Preconditioner<'a, T> {
 /// The CG iteration of both entry points: the same set-up, stopping rule and breakdown
 /// checks; only where `z` is formed differs.
 fn solve<T: Unknown>(
-    apply: impl Fn(&[T], &mut [T]) + Sync,
+    row: impl Fn(usize, &[T]) -> T + Sync,
     preconditioner: Preconditioner<'_, T>,
     b: &[T],
     x: &mut [T],
@@ -143,7 +167,7 @@ fn solve<T: Unknown>(
         };
     }
     let mut product = vec![T::zero(); n];
-    apply(x, &mut product);
+    apply_dot(&row, x, &mut product);
     let mut residual: Vec<T> =
         b.par_iter().zip(&product).map(|(&bi, &ai)| bi.add_scaled(-1.0, ai)).collect();
     let mut z: Vec<T> = match preconditioner {
@@ -165,8 +189,7 @@ fn solve<T: Unknown>(
     let mut norm_r = dot(&residual, &residual).sqrt();
     let mut iterations = 0;
     while norm_r > tolerance * norm_b && iterations < max_iterations {
-        apply(&direction, &mut product);
-        let curvature = dot(&direction, &product);
+        let curvature = apply_dot(&row, &direction, &mut product);
         if curvature.is_nan() || curvature <= 0.0 {
             break;
         }
@@ -206,7 +229,11 @@ fn solve<T: Unknown>(
         };
         let beta = rz_next / rz;
         rz = rz_next;
-        direction.par_iter_mut().zip(&z).for_each(|(d, &zi)| *d = zi.add_scaled(beta, *d));
+        direction.par_chunks_mut(CHUNK).zip(z.par_chunks(CHUNK)).for_each(|(d, z)| {
+            for (d, &zi) in d.iter_mut().zip(z) {
+                *d = zi.add_scaled(beta, *d);
+            }
+        });
         norm_r = partial.iter().map(|p| p.1).sum::<f64>().sqrt();
         iterations += 1;
         if !norm_r.is_finite() {
@@ -231,12 +258,10 @@ mod tests {
         // -u'' = 1 on (0,1), u(0)=u(1)=0, second-order stencil: u_i = x(1-x)/2 exactly.
         let n = 99;
         let h = 1.0 / (n + 1) as f64;
-        let apply = |p: &[f64], out: &mut [f64]| {
-            for i in 0..n {
-                let left = if i > 0 { p[i - 1] } else { 0.0 };
-                let right = if i + 1 < n { p[i + 1] } else { 0.0 };
-                out[i] = (2.0 * p[i] - left - right) / (h * h);
-            }
+        let apply = |i: usize, p: &[f64]| {
+            let left = if i > 0 { p[i - 1] } else { 0.0 };
+            let right = if i + 1 < n { p[i + 1] } else { 0.0 };
+            (2.0 * p[i] - left - right) / (h * h)
         };
         let inverse = vec![h * h / 2.0; n];
         let b = vec![1.0; n];

@@ -290,6 +290,44 @@ pub struct Timings {
     pub total: f64,
 }
 
+impl Timings {
+    /// Adds another step's times.
+    pub fn add(&mut self, other: &Timings) {
+        self.neighbours += other.neighbours;
+        self.time_step += other.time_step;
+        self.viscosity += other.viscosity;
+        self.pressure += other.pressure;
+        self.other += other.other;
+        self.total += other.total;
+    }
+}
+
+/// The work of every step since the simulation was built (or restored): what the speed
+/// tables and the CLI's `--json` report. Wall-clock, so not part of a saved state.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Work {
+    /// Steps taken.
+    pub steps: u64,
+    /// Fluid particle-steps (the sum over steps of the fluid count).
+    pub particle_steps: u64,
+    /// Pressure CG iterations.
+    pub pressure_iterations: u64,
+    /// Viscous CG iterations.
+    pub viscous_iterations: u64,
+    /// Wall-clock seconds per stage, summed.
+    pub timings: Timings,
+}
+
+impl Work {
+    fn record(&mut self, info: &StepInfo, fluid: usize) {
+        self.steps += 1;
+        self.particle_steps += fluid as u64;
+        self.pressure_iterations += info.pressure.iterations as u64;
+        self.viscous_iterations += info.viscosity.iterations as u64;
+        self.timings.add(&info.timings);
+    }
+}
+
 /// Report of one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct StepInfo {

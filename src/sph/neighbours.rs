@@ -9,7 +9,7 @@
 //!
 //! [`NeighbourList`] stores, for each fluid particle, its fluid neighbours first and its wall
 //! neighbours after (so the linear solvers can loop over fluid pairs without branching), with
-//! the pair geometry computed once per step: `r_ij = x_i - x_j`, `W_ij`, `F_ij = W'/r` and the
+//! the pair geometry computed once per step: `r_ij = x_i - x_j`, `F_ij = W'/r` and the
 //! Shao-Lo Laplacian weight. The list is built in fixed-size chunks of particles in parallel,
 //! each writing into its own region of the arrays, so it is identical for any thread count.
 //! Within a chunk, consecutive particles of one cell share one gathered candidate set
@@ -458,8 +458,10 @@ pub struct NeighbourList<const D: usize> {
     pub index: Vec<u32>,
     /// `r_ij = x_i - x_j` (minimum image).
     pub offset: Vec<Vector<D>>,
-    /// `W(r_ij)`.
-    pub kernel: Vec<f64>,
+    /// The kernel the pairs were listed for; `W(r_ij)` is recomputed from `offset`
+    /// ([`NeighbourList::kernel_value`]) instead of stored: read once a step, in the kernel
+    /// sums, it cost 8 bytes a pair (15 % of the list) for one square root.
+    pub smoothing: Option<Wendland<D>>,
     /// `F(r_ij) = W'(r)/r`, so `grad_i W_ij = F r_ij`.
     pub gradient: Vec<f64>,
     /// Shao-Lo Laplacian weight `a_ij = -2 V_j F r^2 / ((r^2 + 0.01 h^2) c) >= 0`, with `c` the
@@ -482,6 +484,9 @@ struct Chunk<const D: usize> {
     count: Vec<(usize, usize)>,
     /// One per grid: the candidates of the cell the previous particle was in.
     candidates: Vec<Candidates<D>>,
+    /// One per mirror image (bit masks 1-3) of the fluid grid: the candidates of the cell
+    /// the previous particle's reflection was in.
+    image_candidates: [Candidates<D>; 3],
     /// Pairs its region of the list holds.
     capacity: usize,
     /// Pairs it found in the last search.
@@ -501,7 +506,6 @@ struct Region<'a, const D: usize> {
     index: &'a mut [u32],
     offset: &'a mut [Vector<D>],
     image: &'a mut [u8],
-    kernel: &'a mut [f64],
     gradient: &'a mut [f64],
     laplacian: &'a mut [f64],
     /// Pairs found so far (may exceed the region, which then only counts).
@@ -522,7 +526,6 @@ impl<const D: usize> Region<'_, D> {
         self.index[k] = j;
         self.offset[k] = r;
         self.image[k] = image;
-        self.kernel[k] = pair.kernel.value(distance);
         self.gradient[k] = f;
         self.laplacian[k] =
             -2.0 * pair.particle_volume * f * r2 / (r2 + pair.eps) * pair.calibration;
@@ -654,21 +657,18 @@ impl<const D: usize> NeighbourList<D> {
             self.index.resize(total, 0);
             self.offset.resize(total, Vector::<D>::zeros());
             self.image.resize(total, 0);
-            self.kernel.resize(total, 0.0);
             self.gradient.resize(total, 0.0);
             self.laplacian.resize(total, 0.0);
             let regions: Vec<Region<'_, D>> = split_lengths(&mut self.index, &capacities)
                 .into_iter()
                 .zip(split_lengths(&mut self.offset, &capacities))
                 .zip(split_lengths(&mut self.image, &capacities))
-                .zip(split_lengths(&mut self.kernel, &capacities))
                 .zip(split_lengths(&mut self.gradient, &capacities))
                 .zip(split_lengths(&mut self.laplacian, &capacities))
-                .map(|(((((index, offset), image), kernel), gradient), laplacian)| Region {
+                .map(|((((index, offset), image), gradient), laplacian)| Region {
                     index,
                     offset,
                     image,
-                    kernel,
                     gradient,
                     laplacian,
                     used: 0,
@@ -680,6 +680,7 @@ impl<const D: usize> NeighbourList<D> {
                     chunk.count.clear();
                     chunk.candidates.resize_with(grids.len(), Candidates::default);
                     chunk.candidates.iter_mut().for_each(|c| c.cell = None);
+                    chunk.image_candidates.iter_mut().for_each(|c| c.cell = None);
                     for i in range {
                         let xi = positions[i];
                         let before = region.used;
@@ -713,16 +714,40 @@ impl<const D: usize> NeighbourList<D> {
                                 for image in mirrors.images_near(&xi, support) {
                                     // The images of the fluid near the planes: the originals
                                     // around the reflection of x_i (self-image included).
-                                    grid.for_each_candidate(&mirrors.reflect(image, &xi), |j| {
+                                    let yi = mirrors.reflect(image, &xi);
+                                    let mut visit = |j: u32| {
                                         let r = periodicity.difference(
                                             &xi,
-                                            &mirrors.reflect(image, &positions[j]),
+                                            &mirrors.reflect(image, &positions[j as usize]),
                                         );
                                         let r2 = r.norm_squared();
                                         if r2 < support2 && r2 > coincident2 {
-                                            region.push(&pair, j as u32, r, r2, image);
+                                            region.push(&pair, j, r, r2, image);
                                         }
-                                    });
+                                    };
+                                    if periodic {
+                                        grid.for_each_candidate(&yi, |j| visit(j as u32));
+                                    } else {
+                                        // The gathered set of the reflected cell, shared by
+                                        // the run of particles whose reflections share it,
+                                        // prefiltered by the vectorised |y_i - x_j|, equal to
+                                        // |x_i - R x_j| up to round-off (hence the margin);
+                                        // the pair is then tested and pushed exactly as a
+                                        // candidate of the cell-by-cell search, so the list
+                                        // is the same to the bit.
+                                        let candidates =
+                                            &mut chunk.image_candidates[image as usize - 1];
+                                        candidates.gather(grid, positions, &yi);
+                                        candidates.measure(&yi);
+                                        let near2 = support2 * (1.0 + 1e-9);
+                                        for (&j, &r2) in
+                                            candidates.index.iter().zip(&candidates.distance2)
+                                        {
+                                            if r2 < near2 {
+                                                visit(j);
+                                            }
+                                        }
+                                    }
                                 }
                                 fluid_pairs = region.used - before;
                             }
@@ -740,6 +765,7 @@ impl<const D: usize> NeighbourList<D> {
             }
         }
         self.mirrors = periodicity.mirrors;
+        self.smoothing = Some(*kernel);
         self.start.clear();
         self.wall_start.clear();
         self.end.clear();
@@ -791,7 +817,7 @@ impl<const D: usize> NeighbourList<D> {
     /// Bytes held by the list.
     pub fn memory_bytes(&self) -> usize {
         let pairs = self.index.len();
-        pairs * (4 + 8 * D + 8 * 3 + 1) + 24 * self.start.len()
+        pairs * (4 + 8 * D + 8 * 2 + 1) + 24 * self.start.len()
     }
 
     /// The velocity that fluid pair `k` presents, given its particle's velocity `v`: `v`
@@ -801,6 +827,16 @@ impl<const D: usize> NeighbourList<D> {
         match self.image[k] {
             0 => *v,
             image => self.mirrors.reflect_vector(image, v),
+        }
+    }
+
+    /// `W(r_ij)` of pair `k`, from its offset: the value the search computed, to the bit
+    /// (the same `sqrt` of the same `r^2`).
+    #[inline]
+    pub fn kernel_value(&self, k: usize) -> f64 {
+        match &self.smoothing {
+            Some(w) => w.value(self.offset[k].norm_squared().sqrt()),
+            None => 0.0,
         }
     }
 
@@ -914,7 +950,8 @@ mod tests {
                                     l.index[k],
                                     l.offset[k].map(f64::to_bits),
                                     l.image[k],
-                                    [l.kernel[k], l.gradient[k], l.laplacian[k]].map(f64::to_bits),
+                                    [l.kernel_value(k), l.gradient[k], l.laplacian[k]]
+                                        .map(f64::to_bits),
                                 )
                             })
                             .collect();

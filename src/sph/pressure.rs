@@ -170,24 +170,22 @@ pub fn solve<const D: usize>(
             *p = 0.0;
         }
     });
-    let apply = |p: &[f64], out: &mut [f64]| {
-        out.par_iter_mut().enumerate().for_each(|(i, o)| {
-            *o = if active[i] {
-                let pi = p[i];
-                // Slices of the row, so that only the gather from `p` is bounds-checked.
-                let pairs = list.fluid_pairs(i);
-                let weights = &list.laplacian[pairs.clone()];
-                let neighbours = &list.index[pairs];
-                shift * diagonal[i] * pi
-                    + weights
-                        .iter()
-                        .zip(neighbours)
-                        .map(|(a, &j)| a * (pi - p[j as usize]))
-                        .sum::<f64>()
-            } else {
-                0.0
-            };
-        });
+    let apply = |i: usize, p: &[f64]| {
+        if active[i] {
+            let pi = p[i];
+            // Slices of the row, so that only the gather from `p` is bounds-checked.
+            let pairs = list.fluid_pairs(i);
+            let weights = &list.laplacian[pairs.clone()];
+            let neighbours = &list.index[pairs];
+            shift * diagonal[i] * pi
+                + weights
+                    .iter()
+                    .zip(neighbours)
+                    .map(|(a, &j)| a * (pi - p[j as usize]))
+                    .sum::<f64>()
+        } else {
+            0.0
+        }
     };
     let coarse = problem.coarse_width.and_then(|width| {
         CoarseLevel::build(

@@ -10,7 +10,7 @@ use super::linear_solver::sum_over;
 use super::neighbours::{CellGrid, NeighbourList};
 use super::particles::{FluidParticles, Particles, WallParticles};
 use super::scene::{Scene, WallParticle};
-use super::{Params, StepInfo, Vector};
+use super::{Params, StepInfo, Vector, Work};
 use crate::error::check;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -44,6 +44,8 @@ pub struct Simulation<const D: usize> {
     pub(super) initial_volume: f64,
     pub(super) domain: (Vector<D>, Vector<D>),
     pub(super) last: StepInfo,
+    /// The work of the steps so far (wall-clock, not state).
+    pub(super) work: Work,
     /// The last step's neighbour list, kept for its storage only.
     pub(super) spare: Spare<D>,
 }
@@ -163,6 +165,7 @@ impl<const D: usize> Simulation<D> {
             initial_volume: 0.0,
             domain,
             last: StepInfo::default(),
+            work: Work::default(),
             spare: Spare::default(),
             scene,
             params,
@@ -340,7 +343,7 @@ impl<const D: usize> Simulation<D> {
 
     /// Advances one adaptive step.
     pub fn step(&mut self) -> Result<StepInfo> {
-        self.step_limited(f64::INFINITY)
+        rayon::scope(|_| self.step_limited(f64::INFINITY))
     }
 
     /// Advances to time `end` (s), landing on it exactly, calling `progress` after each step.
@@ -370,7 +373,12 @@ impl<const D: usize> Simulation<D> {
         check::finite("end time", end)?;
         while end - self.time >= self.params.min_dt {
             let limit = end - self.time;
-            let info = self.step_limited(limit)?;
+            // The step runs on a worker thread of the pool, so that each of its ~300 parallel
+            // loops is forked from a worker (a push onto its own deque) instead of being
+            // injected from outside and waited for on a latch, a sleep and a wake-up of the
+            // calling thread each (on the 16.7 mm L-box, 1,296 particles, that hand-off was
+            // a fifth of the step).
+            let info = rayon::scope(|_| self.step_limited(limit))?;
             if !keep_going(&info) {
                 return Ok(end - self.time < self.params.min_dt);
             }
@@ -386,6 +394,11 @@ impl<const D: usize> Simulation<D> {
     /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// The work of the steps so far: steps, particle-steps, CG iterations, stage times.
+    pub fn work(&self) -> &Work {
+        &self.work
     }
 
     /// The last step's report.
@@ -468,6 +481,14 @@ impl<const D: usize> Simulation<D> {
     /// `Simulation::volume_from`: kernel volumes of the bulk, nominal volumes at the surface).
     pub fn volume_error(&self) -> Result<f64> {
         Ok(self.measure_volume()? / self.initial_volume - 1.0)
+    }
+
+    /// The volume error at the start of the last step (0 before the first), which the step
+    /// measured on its own neighbourhoods: free, where [`Simulation::volume_error`] builds a
+    /// neighbour list of its own (on the 16.7 mm L-box, measured every 5 ms, that was a fifth
+    /// of the run's wall time). It lags the state by one step.
+    pub fn last_volume_error(&self) -> f64 {
+        self.last.volume_error
     }
 
     /// Kinetic energy of the fluid (J, or J/m in 2D).

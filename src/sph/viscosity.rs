@@ -173,29 +173,34 @@ pub fn solve<const D: usize>(
     let scale = problem.dt / problem.density;
     let mu = problem.viscosity;
     let pair_viscosity = |i: usize, j: usize| 2.0 * mu[i] * mu[j] / (mu[i] + mu[j]);
-    // The wall weights depend on v_n only (the slip law is lagged), so they are evaluated
-    // once per solve, not in every CG iteration (the slip yield stress costs an exp each).
-    // Only wall pairs have weights: `first_wall[i]` is where particle i's begin.
-    let mut first_wall = Vec::with_capacity(n);
-    let mut wall_pairs = 0;
+    // The operator's numbers are fixed for the solve, so they are formed once here and the
+    // CG product only streams them: per fluid pair `scale a_ij mu_ij` (a division each,
+    // formerly in every iteration), and per particle the wall part folded into one D x D
+    // matrix `scale (sum no_slip I + sum friction (I - n n^T))`, which replaces a loop over
+    // 20-60 wall pairs with their index lookups and slip laws (an exp each for a slip yield
+    // stress). The regrouped sums equal the pairwise ones to round-off.
+    let mut first_fluid = Vec::with_capacity(n + 1);
+    let mut fluid_pairs = 0;
     for i in 0..n {
-        first_wall.push(wall_pairs);
-        wall_pairs += list.wall_pairs(i).len();
+        first_fluid.push(fluid_pairs);
+        fluid_pairs += list.fluid_pairs(i).len();
     }
-    let weights: Vec<(f64, f64)> = (0..n)
+    first_fluid.push(fluid_pairs);
+    let coefficients: Vec<f64> = (0..n)
         .into_par_iter()
-        .flat_map_iter(|i| list.wall_pairs(i).map(move |k| wall_weights(problem, i, k)))
+        .flat_map_iter(|i| {
+            list.fluid_pairs(i)
+                .map(move |k| scale * list.laplacian[k] * pair_viscosity(i, list.index[k] as usize))
+        })
         .collect();
-    debug_assert_eq!(weights.len(), wall_pairs);
-    let weight = |i: usize, k: usize| weights[first_wall[i] + k - list.wall_start[i]];
-    // Wall part of the operator: diagonal weight and its right-hand side.
-    let rows: Vec<(Vector<D>, Vector<D>)> = (0..n)
+    // Per particle: the Jacobi preconditioner, the right-hand side with the walls' known
+    // velocities, and the wall operator.
+    let rows: Vec<(Vector<D>, Vector<D>, Matrix<D>)> = (0..n)
         .into_par_iter()
         .map(|i| {
             let mut diagonal = Vector::<D>::repeat(1.0);
-            for k in list.fluid_pairs(i) {
-                let j = list.index[k] as usize;
-                let weight = scale * list.laplacian[k] * pair_viscosity(i, j);
+            let row = &coefficients[first_fluid[i]..first_fluid[i + 1]];
+            for (k, &weight) in list.fluid_pairs(i).zip(row) {
                 if list.is_self_image(i, k) {
                     // `v_i - R v_i` has only the components normal to its planes, twice.
                     for axis in list.mirrors.flipped_axes(list.image[k]) {
@@ -206,45 +211,49 @@ pub fn solve<const D: usize>(
                 }
             }
             let mut rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;
+            let mut no_slip_sum = 0.0;
+            let mut operator = Matrix::<D>::zeros();
             for k in list.wall_pairs(i) {
-                let (no_slip, friction) = weight(i, k);
+                // The wall weights depend on v_n only (the slip law is lagged).
+                let (no_slip, friction) = wall_weights(problem, i, k);
                 let (w, body) = problem.walls.of(list.index[k] as usize);
                 let normal = problem.walls.normal[w];
                 let wall_velocity = body.velocity_next;
-                diagonal += Vector::<D>::repeat(scale * no_slip);
+                no_slip_sum += no_slip;
                 rhs += wall_velocity * (scale * no_slip);
                 if friction > 0.0 {
                     let tangential = wall_velocity - normal * normal.dot(&wall_velocity);
                     rhs += tangential * (scale * friction);
-                    diagonal += (Vector::<D>::repeat(1.0) - normal.component_mul(&normal))
+                    operator += (Matrix::<D>::identity() - normal * normal.transpose())
                         * (scale * friction);
                 }
             }
-            (diagonal.map(|d| 1.0 / d), rhs)
+            operator += Matrix::<D>::identity() * (scale * no_slip_sum);
+            for d in 0..D {
+                diagonal[d] += operator[(d, d)];
+            }
+            (diagonal.map(|d| 1.0 / d), rhs, operator)
         })
         .collect();
     let inverse_diagonal: Vec<Vector<D>> = rows.iter().map(|r| r.0).collect();
     let rhs: Vec<Vector<D>> = rows.iter().map(|r| r.1).collect();
-    let apply = |v: &[Vector<D>], out: &mut [Vector<D>]| {
-        out.par_iter_mut().enumerate().for_each(|(i, o)| {
-            let vi = v[i];
-            let mut sum = vi;
-            for k in list.fluid_pairs(i) {
-                let j = list.index[k] as usize;
-                let vj = list.seen_velocity(k, &v[j]);
-                sum += (vi - vj) * (scale * list.laplacian[k] * pair_viscosity(i, j));
+    let wall_operator: Vec<Matrix<D>> = rows.iter().map(|r| r.2).collect();
+    let apply = |i: usize, v: &[Vector<D>]| {
+        let vi = v[i];
+        let pairs = list.fluid_pairs(i);
+        let row = &coefficients[first_fluid[i]..first_fluid[i + 1]];
+        let mut sum = vi + wall_operator[i] * vi;
+        if list.mirrors.is_empty() {
+            for (&c, &j) in row.iter().zip(&list.index[pairs]) {
+                sum += (vi - v[j as usize]) * c;
             }
-            for k in list.wall_pairs(i) {
-                let (no_slip, friction) = weight(i, k);
-                sum += vi * (scale * no_slip);
-                if friction > 0.0 {
-                    let (w, _) = problem.walls.of(list.index[k] as usize);
-                    let normal = problem.walls.normal[w];
-                    sum += (vi - normal * normal.dot(&vi)) * (scale * friction);
-                }
+        } else {
+            for (&c, k) in row.iter().zip(pairs) {
+                let vj = list.seen_velocity(k, &v[list.index[k] as usize]);
+                sum += (vi - vj) * c;
             }
-            *o = sum;
-        });
+        }
+        sum
     };
     conjugate_gradient(apply, &inverse_diagonal, &rhs, result, tolerance, max_iterations)
 }

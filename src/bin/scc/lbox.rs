@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use clap::{Args, Subcommand, ValueEnum};
 use serde::Serialize;
 
+use scc::apparatus::batch::run_concurrently;
 use scc::apparatus::table::{self, CsvNames};
 use scc::apparatus::{Apparatus, Dimension};
 use scc::lbox::config::{LboxConfig, LboxObservation};
@@ -146,8 +147,8 @@ impl SceneArgs {
 pub enum LboxCommand {
     /// Simulate one L-box test: a named C mix (--mix 60C) or an explicit rheology.
     ///
-    /// Without --mix the rheology is the library default (eta 9 Pa s, tau_y 30 Pa, 2310
-    /// kg/m^3), changed by --viscosity, --yield-stress, --density. The final t200, t400, H1, H2,
+    /// Without --mix the rheology is the library default (mix 60C's slump fit: eta 34.0 Pa s,
+    /// tau_y 32.4 Pa, 2310 kg/m^3), changed by --viscosity, --yield-stress, --density. The final t200, t400, H1, H2,
     /// H2/H1 are printed beside the measured (Table 5.4) and the thesis's simulated (Table 7.4)
     /// values of a named mix.
     #[command(allow_negative_numbers = true)]
@@ -221,6 +222,10 @@ pub struct ValidateArgs {
     /// Mixes to run, comma separated (default all six).
     #[arg(long, value_delimiter = ',')]
     mixes: Vec<String>,
+    /// Runs side by side, one thread each (default: one per core). 1 runs them one after
+    /// the other on every core, with a progress line.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    jobs: Option<u64>,
     #[command(flatten)]
     scene: SceneArgs,
     /// Write the table as markdown (for docs/VALIDATION.md).
@@ -371,6 +376,8 @@ struct RunReport {
     particles: usize,
     half_width: bool,
     wall_time: f64,
+    /// The engine's steps, CG iterations and stage times.
+    engine: scc::sph::Work,
     /// When rest was declared (s); `None` while the flow moves.
     rest_time: Option<f64>,
     /// Particles that splashed out over the walls, and their fraction of the concrete.
@@ -517,6 +524,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         particles: lbox.fluid_count(),
         half_width: lbox.is_half_width(),
         wall_time,
+        engine: lbox.engine().work(),
         rest_time: lbox.rest_time(),
         spilled_particles: lbox.spilled().0,
         spilled_fraction: lbox.spilled().1,
@@ -669,37 +677,72 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
     };
     let base = args.scene.config(Some(args.spacing), None)?;
     new_lbox(base.clone())?; // refuses a bad resolution before the first long run
-    let mut runs = Vec::new();
+    let cases: Vec<(YieldSource, &CMix)> =
+        sources.iter().flat_map(|s| mixes.iter().map(move |m| (*s, m))).collect();
+    let jobs = args.jobs.map(|j| j as usize).unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| n.get()).min(cases.len())
+    });
+    let report = |run: &MixRun| {
+        if !json {
+            eprintln!(
+                "{} ({}): t200 {}, t400 {}, H2/H1 {:.3}, {:.0} s",
+                run.mix,
+                run.source.name(),
+                seconds(run.simulated.t200),
+                seconds(run.simulated.t400),
+                run.simulated.h2_h1,
+                run.wall_time
+            );
+        }
+    };
     // A run that fails (a splash over a wall, an unstable state) is reported and the others
     // still run: one bad mix must not throw away an hour of table.
-    let mut failed = Vec::new();
-    for source in &sources {
-        for mix in &mixes {
-            let mut progress =
-                ProgressLine::new(args.scene.progress, format!("{} ({})", mix.name, source.name()));
-            let run = validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time));
-            progress.finish();
-            let run = match run {
-                Ok(run) => run,
-                Err(e) => {
-                    let message = format!("{} ({}): {e}", mix.name, source.name());
-                    eprintln!("error: {message}");
-                    failed.push(message);
-                    continue;
-                }
-            };
-            if !json {
-                eprintln!(
-                    "{} ({}): t200 {}, t400 {}, H2/H1 {:.3}, {:.0} s",
-                    run.mix,
-                    source.name(),
-                    seconds(run.simulated.t200),
-                    seconds(run.simulated.t400),
-                    run.simulated.h2_h1,
-                    run.wall_time
+    let outcomes: Vec<Result<MixRun, String>> = if jobs <= 1 {
+        cases
+            .iter()
+            .map(|(source, mix)| {
+                let mut progress = ProgressLine::new(
+                    args.scene.progress,
+                    format!("{} ({})", mix.name, source.name()),
                 );
+                let run =
+                    validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time));
+                progress.finish();
+                let run = run.map_err(|e| format!("{} ({}): {e}", mix.name, source.name()));
+                if let Ok(run) = &run {
+                    report(run);
+                }
+                run
+            })
+            .collect()
+    } else {
+        // Side by side, one thread each: a validation scene fills one core, not two.
+        if args.scene.progress {
+            eprintln!("{} runs, {jobs} at a time; each is reported when it ends", cases.len());
+        }
+        run_concurrently(
+            &cases,
+            jobs,
+            |_, (source, mix)| {
+                validation::run_mix(mix, *source, &base, |_| {})
+                    .map_err(|e| format!("{} ({}): {e}", mix.name, source.name()))
+            },
+            |_, run| {
+                if let Ok(run) = run {
+                    report(run);
+                }
+            },
+        )
+    };
+    let mut runs = Vec::new();
+    let mut failed = Vec::new();
+    for outcome in outcomes {
+        match outcome {
+            Ok(run) => runs.push(run),
+            Err(message) => {
+                eprintln!("error: {message}");
+                failed.push(message);
             }
-            runs.push(run);
         }
     }
     let mut table = validation::markdown_table(&runs);

@@ -11,6 +11,7 @@ mod mix;
 mod output;
 mod quantities;
 mod slump;
+mod sph;
 
 #[derive(Parser)]
 #[command(name = "scc", version, about = "Self-compacting concrete: mix design, fracture, L-box flow", long_about = None)]
@@ -39,6 +40,9 @@ enum Command {
     /// Rheology identified from a test the user has (the slump flow).
     #[command(subcommand)]
     Rheology(slump::RheologyCommand),
+    /// The SPH engine on its benchmark scenes (SPlisHSPlasH's dam break).
+    #[command(subcommand)]
+    Sph(sph::SphCommand),
     /// The test apparatus served, each with its settings (defaults) and outputs: the names
     /// the FMU, the CSV and JSON columns and the C structs use.
     Apparatus {
@@ -115,6 +119,7 @@ fn main() -> ExitCode {
         Command::Lbox(cmd) => lbox::run(cmd, cli.json),
         Command::Slump(cmd) => slump::run(cmd, cli.json),
         Command::Rheology(cmd) => slump::rheology(cmd, cli.json),
+        Command::Sph(cmd) => sph::run(cmd, cli.json),
         Command::Apparatus { name } => apparatus(name, cli.json),
     };
     match result {

@@ -95,3 +95,43 @@ pub const GRAVITY_CURRENT_AREA: f64 = 0.01;
 pub fn gravity_current(spacing: f64, fluid: Fluid) -> Result<Scene<2>> {
     dam_break::<2>(&[0.1, 0.1], &[1.0, 0.15], spacing, fluid)
 }
+
+/// The tank of [`reference_dam_break`] (x, y, z), m: SPlisHSPlasH's DamBreakModel box.
+pub const REFERENCE_TANK: [f64; 3] = [4.0, 1.5, 3.0];
+
+/// The edge of the reference scene's cube at `spacing`: as many whole layers as fit in 1 m
+/// less one (39 at 25 mm, 59,319 particles, as SPlisHSPlasH samples its 1 m cube).
+pub fn reference_layers(spacing: f64) -> usize {
+    ((1.0 / spacing).round() as usize).saturating_sub(1).max(1)
+}
+
+/// SPlisHSPlasH's own dam break (its `DamBreakModel.json`, the scene of
+/// `../shared/peers/splishsplash`): a cube of `layers` particles per edge released 5 cm from
+/// the end wall x = 0 of a closed 4 x 1.5 x 3 m box, on the floor against the side wall
+/// y = 0, or `centred` across the width and 5 cm above the floor as the scene file places
+/// it. The box is closed like the reference's: the corner jet throws spray 3 m up.
+pub fn reference_dam_break(
+    spacing: f64,
+    layers: usize,
+    centred: bool,
+    fluid: Fluid,
+    walls: Body<3>,
+) -> Result<Scene<3>> {
+    let mut scene = Scene::<3>::new(spacing, fluid)?;
+    let walls = scene.add_body(walls)?;
+    let edge = layers as f64 * spacing;
+    let [length, width, height] = REFERENCE_TANK;
+    let (y0, z0) = if centred { (0.5 * (width - edge), 0.05) } else { (0.0, 0.0) };
+    scene.fluid_box(
+        Vector::<3>::new(0.05, y0, z0),
+        Vector::<3>::new(0.05 + edge, y0 + edge, z0 + edge),
+    )?;
+    scene.container(
+        walls,
+        Vector::<3>::zeros(),
+        Vector::<3>::new(length, width, height),
+        WALL_LAYERS,
+        false,
+    )?;
+    Ok(scene)
+}

@@ -89,6 +89,7 @@ impl<const D: usize> Simulation<D> {
             timings,
         };
         self.last = info;
+        self.work.record(&info, self.particles.fluid_count());
         Ok(info)
     }
 

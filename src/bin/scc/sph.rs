@@ -1,0 +1,252 @@
+//! `scc sph`: the engine on its own verification and benchmark scenes. `scc sph dam-break`
+//! runs SPlisHSPlasH's dam break (`../shared/peers/splishsplash`) so that our side of the
+//! side-by-side benchmark (`tools/dfsph_side_by_side.sh`, docs/BENCHMARKS.md) is one command.
+
+use std::time::Instant;
+
+use clap::{Args, Subcommand};
+use serde::Serialize;
+
+use crate::output::{CliResult, print_json};
+use crate::quantities;
+use scc::sph::scene::cases;
+use scc::sph::{Body, Fluid, Params, Simulation, Work};
+
+#[derive(Subcommand)]
+pub enum SphCommand {
+    /// SPlisHSPlasH's dam break (a 1 m water cube in a closed 4 x 1.5 x 3 m box, 59,319
+    /// particles at 25 mm), with the reference's step rule and support by default.
+    DamBreak(DamBreakArgs),
+}
+
+#[derive(Args)]
+pub struct DamBreakArgs {
+    /// Particle spacing (the reference's particle diameter), e.g. 25mm.
+    #[arg(long, default_value = "25mm", value_parser = quantities::spacing)]
+    spacing: f64,
+    /// Simulated time, e.g. 1s.
+    #[arg(long, default_value = "1s", value_parser = quantities::time_positive)]
+    end_time: f64,
+    /// The cube on the floor against the side wall y = 0, instead of centred across the
+    /// width 5 cm above the floor as the reference's scene file places it.
+    #[arg(long)]
+    against_side_wall: bool,
+    /// Kernel support as h / r0 (1.0: DFSPH's support of 2 r0; the engine's default is 1.3).
+    #[arg(long, default_value_t = 1.0)]
+    smoothing_ratio: f64,
+    /// CFL number (0.4: DFSPH's `0.4 d / v_max`; the engine's default is 0.25).
+    #[arg(long, default_value_t = 0.4)]
+    cfl: f64,
+    /// Largest step, e.g. 5ms (the reference scene's `cflMaxTimeStepSize`).
+    #[arg(long, default_value = "5ms", value_parser = quantities::time_positive)]
+    max_dt: f64,
+    /// Relative residual of the pressure solve (1e-4 leaves the front of this water flow
+    /// unchanged to 0.1 mm; the engine's default of 1e-6 is for slow viscous flows).
+    #[arg(long, default_value_t = 1e-4)]
+    pressure_tolerance: f64,
+    /// Worker threads (default: rayon's, one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print the time and step count every 0.1 s of simulated time on stderr.
+    #[arg(long)]
+    progress: bool,
+}
+
+pub fn run(command: SphCommand, json: bool) -> CliResult {
+    match command {
+        SphCommand::DamBreak(args) => dam_break(args, json),
+    }
+}
+
+#[derive(Serialize)]
+struct DamBreakReport {
+    fluid_particles: usize,
+    wall_particles: usize,
+    steps: u64,
+    /// Wall-clock seconds of the stepping (the scene set-up excluded, as the reference's).
+    wall_s: f64,
+    /// Wall-clock seconds of building the scene and the simulation.
+    setup_s: f64,
+    sim_time: f64,
+    wall_per_sim_s: f64,
+    particle_steps_per_s: f64,
+    /// Surge front: the farthest x of the fluid with a complete enough support, m.
+    front: f64,
+    /// The x beyond which 0.1 % of the fluid lies, m: the rule the side-by-side benchmark
+    /// applies to both codes' particles (`tools/dfsph_side_by_side.py`).
+    front_tail: f64,
+    volume_error: f64,
+    threads: usize,
+    smoothing_ratio: f64,
+    cfl: f64,
+    max_dt: f64,
+    pressure_tolerance: f64,
+    /// Pressure and viscous CG iterations per step.
+    pressure_iterations_per_step: f64,
+    viscous_iterations_per_step: f64,
+    /// Shares of the step's wall time, per cent.
+    shares: Shares,
+    /// The engine's own arrays (particles, neighbour list, grids), bytes per fluid particle.
+    engine_bytes_per_particle: f64,
+    /// The whole process's peak resident memory, bytes per fluid particle (Linux; null
+    /// elsewhere), comparable to the reference's `peak_rss_mb`.
+    peak_rss_bytes_per_particle: Option<f64>,
+    engine: Work,
+}
+
+#[derive(Serialize)]
+struct Shares {
+    neighbours: f64,
+    time_step: f64,
+    viscosity: f64,
+    pressure: f64,
+    other: f64,
+}
+
+/// Peak resident set size of this process, bytes (`VmHWM` of /proc/self/status).
+fn peak_rss() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// The x beyond which 0.1 % of the particles lie (at least one): a front that ignores a few
+/// drops of spray and needs nothing but positions, so it applies to any code's output.
+fn tail_front(x: impl Iterator<Item = f64>) -> f64 {
+    let mut x: Vec<f64> = x.collect();
+    x.sort_by(|a, b| b.total_cmp(a));
+    let k = (x.len() / 1000).min(x.len().saturating_sub(1));
+    x.get(k).copied().unwrap_or(f64::NAN)
+}
+
+fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
+    let layers = cases::reference_layers(args.spacing);
+    if layers.pow(3) > 5_000_000 {
+        return Err(format!(
+            "--spacing {} m makes {} particles; at most 5e6",
+            args.spacing,
+            layers.pow(3)
+        )
+        .into());
+    }
+    if let Some(0) = args.threads {
+        return Err("--threads must be at least 1".into());
+    }
+    let params = Params::<3> {
+        smoothing_ratio: args.smoothing_ratio,
+        cfl: args.cfl,
+        max_dt: args.max_dt,
+        pressure_tolerance: args.pressure_tolerance,
+        ..Params::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads.unwrap_or(0)).build()?;
+    let threads = pool.current_num_threads();
+    let report = pool.install(|| -> Result<DamBreakReport, scc::Error> {
+        let setup = Instant::now();
+        let scene = cases::reference_dam_break(
+            args.spacing,
+            layers,
+            !args.against_side_wall,
+            Fluid::water(),
+            Body::fixed("box"),
+        )?;
+        let mut simulation = Simulation::new(scene, params)?;
+        let setup_s = setup.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let mut shown = 0.0;
+        simulation.advance_to(args.end_time, |info| {
+            if args.progress && info.time >= shown + 0.1 - 1e-9 {
+                shown = info.time;
+                eprintln!(
+                    "t = {:.2} s, step {}, dt {:.2e} s, {:.1} s wall",
+                    info.time,
+                    info.step,
+                    info.dt,
+                    clock.elapsed().as_secs_f64()
+                );
+            }
+        })?;
+        let wall_s = clock.elapsed().as_secs_f64();
+        // Before the front's own neighbour list, which the stepping never holds beside its own.
+        let peak = peak_rss();
+        let work = *simulation.work();
+        let n = simulation.fluid_count();
+        let t = &work.timings;
+        let share = |x: f64| if t.total > 0.0 { 100.0 * x / t.total } else { 0.0 };
+        let steps = work.steps.max(1) as f64;
+        Ok(DamBreakReport {
+            fluid_particles: n,
+            wall_particles: simulation.wall_count(),
+            steps: work.steps,
+            wall_s,
+            setup_s,
+            sim_time: simulation.time(),
+            wall_per_sim_s: wall_s / simulation.time(),
+            particle_steps_per_s: work.particle_steps as f64 / wall_s,
+            front: simulation.front_position(0)?,
+            front_tail: tail_front(simulation.positions().iter().map(|x| x[0])),
+            volume_error: simulation.volume_error()?,
+            threads,
+            smoothing_ratio: args.smoothing_ratio,
+            cfl: args.cfl,
+            max_dt: args.max_dt,
+            pressure_tolerance: args.pressure_tolerance,
+            pressure_iterations_per_step: work.pressure_iterations as f64 / steps,
+            viscous_iterations_per_step: work.viscous_iterations as f64 / steps,
+            shares: Shares {
+                neighbours: share(t.neighbours),
+                time_step: share(t.time_step),
+                viscosity: share(t.viscosity),
+                pressure: share(t.pressure),
+                other: share(t.other),
+            },
+            engine_bytes_per_particle: simulation.memory_bytes()? as f64 / n as f64,
+            peak_rss_bytes_per_particle: peak.map(|b| b / n as f64),
+            engine: work,
+        })
+    })?;
+    if json {
+        return print_json(&report);
+    }
+    {
+        println!(
+            "dam break (SPlisHSPlasH's scene): {} fluid + {} wall particles, {} threads",
+            report.fluid_particles, report.wall_particles, threads
+        );
+        println!(
+            "  h/r0 {}, CFL {}, max dt {} s, pressure tolerance {:.0e}",
+            args.smoothing_ratio, args.cfl, args.max_dt, args.pressure_tolerance
+        );
+        println!(
+            "  {} steps to {:.3} s in {:.1} s wall ({:.1} s per simulated s, {:.3e} particle-steps/s)",
+            report.steps,
+            report.sim_time,
+            report.wall_s,
+            report.wall_per_sim_s,
+            report.particle_steps_per_s
+        );
+        println!(
+            "  front {:.4} m, volume error {:.2e}; {:.1} pressure CG iterations a step",
+            report.front, report.volume_error, report.pressure_iterations_per_step
+        );
+        let s = &report.shares;
+        println!(
+            "  shares: neighbours {:.0} %, pressure {:.0} %, viscosity {:.0} %, other {:.0} %",
+            s.neighbours,
+            s.pressure,
+            s.viscosity,
+            s.other + s.time_step
+        );
+        match report.peak_rss_bytes_per_particle {
+            Some(b) => println!(
+                "  memory: engine {:.0} B per particle, process peak {:.0} B per particle",
+                report.engine_bytes_per_particle, b
+            ),
+            None => {
+                println!("  memory: engine {:.0} B per particle", report.engine_bytes_per_particle)
+            }
+        }
+    }
+    Ok(())
+}
