@@ -333,3 +333,37 @@ fn the_legacy_csv_names_and_json_keys_are_kept_for_one_release() {
     assert_eq!(r["agg_section_8_12"], r["agg_section"][3]);
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// Runs side by side (one thread each) give the table of runs one after the other (every
+/// core each), value for value: the engine's sums do not depend on the thread count.
+#[test]
+fn validate_side_by_side_equals_one_after_the_other() {
+    let run = |jobs: &str| {
+        let o = scc(&[
+            "lbox",
+            "validate",
+            "--mixes",
+            "30C,60C",
+            "--dim",
+            "2",
+            "--spacing",
+            "25mm",
+            "--end-time",
+            "1.5",
+            "--jobs",
+            jobs,
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        for run in v["runs"].as_array_mut().unwrap() {
+            run.as_object_mut().unwrap().remove("wall_time");
+        }
+        v
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert_eq!(one["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(one["runs"], two["runs"]);
+    let o = scc(&["lbox", "validate", "--jobs", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

@@ -1,0 +1,50 @@
+//! `scc sph dam-break`: SPlisHSPlasH's dam break from the command line, our side of the
+//! side-by-side benchmark (tools/dfsph_side_by_side.py), at 50 mm for 0.2 s.
+
+use std::process::Command;
+
+fn scc(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_scc")).args(args).output().expect("run scc")
+}
+
+#[test]
+fn the_dam_break_reports_its_work_and_a_front_that_has_started_to_move() {
+    let o = scc(&["sph", "dam-break", "--spacing", "50mm", "--end-time", "0.2s", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let n = v["fluid_particles"].as_u64().unwrap();
+    // 1 m / 50 mm less one layer per edge: 19^3, as SPlisHSPlasH samples its cube.
+    assert_eq!(n, 19u64.pow(3));
+    let steps = v["steps"].as_u64().unwrap();
+    assert!(steps >= 40, "{steps} steps: the step is at most 5 ms");
+    assert_eq!(v["engine"]["particle_steps"].as_u64().unwrap(), steps * n);
+    assert!((v["sim_time"].as_f64().unwrap() - 0.2).abs() < 1e-9);
+    // The cube's face starts at x = 0.05 + 0.95 m, 5 cm above the floor, which it reaches
+    // after 0.1 s of free fall; by 0.2 s its foot has run out, but by less than the shallow-
+    // water bound 2 sqrt(g H) per second of collapse.
+    let front = v["front"].as_f64().unwrap();
+    assert!(front > 1.05 && front < 1.0 + 2.0 * (9.81f64).sqrt() * 0.2, "front {front}");
+    let tail = v["front_tail"].as_f64().unwrap();
+    assert!((tail - front).abs() < 0.1, "front {front}, 0.1 % tail {tail}");
+    assert!(v["volume_error"].as_f64().unwrap().abs() < 5e-3);
+    let shares = &v["shares"];
+    let sum: f64 = ["neighbours", "time_step", "viscosity", "pressure", "other"]
+        .iter()
+        .map(|k| shares[k].as_f64().unwrap())
+        .sum();
+    assert!((sum - 100.0).abs() < 1.0, "shares sum to {sum} %");
+    assert!(v["engine_bytes_per_particle"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn the_dam_break_refuses_a_bad_spacing_and_thread_count() {
+    for args in [
+        &["sph", "dam-break", "--spacing", "0mm"][..],
+        &["sph", "dam-break", "--spacing", "1mm"],
+        &["sph", "dam-break", "--threads", "0"],
+    ] {
+        let o = scc(args);
+        assert!(!o.status.success(), "{args:?} was accepted");
+        assert!(!o.stderr.is_empty());
+    }
+}
