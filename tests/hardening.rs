@@ -385,10 +385,13 @@ fn advancing_backwards_is_refused_and_a_long_call_can_be_cancelled() {
 #[test]
 fn fmi2_cancel_step_from_another_thread_discards_the_step_and_stepping_goes_on() {
     let c = fmu();
+    // At 25 mm this 2D flow comes to rest within 0.2 s of wall time, so the step would end
+    // before the cancel; at 12.5 mm it takes seconds.
+    assert_eq!(set_real(c, &[vr("particle_spacing")], &[0.0125]), FMI2_OK);
     initialise(c, None);
     let handle = c as usize;
     let canceller = std::thread::spawn(move || {
-        std::thread::sleep(Duration::from_millis(300));
+        std::thread::sleep(Duration::from_millis(100));
         assert_eq!(fmi2CancelStep(handle as Fmi2Component), FMI2_OK);
     });
     assert_eq!(fmi2DoStep(c, 0.0, 1e6, 1), FMI2_DISCARD, "a step of a million seconds");

@@ -500,47 +500,25 @@ pub fn run_many(
     until_t500: bool,
     mut done: impl FnMut(usize, &SlumpConfig, scc::Result<(SlumpObservation, Option<f64>, f64)>) + Send,
 ) -> CliResult {
-    use std::sync::Mutex;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let next = AtomicUsize::new(0);
-    let done = Mutex::new(&mut done);
-    let configs = &configs;
-    std::thread::scope(|scope| -> CliResult {
-        let mut handles = Vec::new();
-        for _ in 0..jobs.max(1) {
-            handles.push(scope.spawn(|| -> Result<(), String> {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(1)
-                    .build()
-                    .map_err(|e| e.to_string())?;
-                loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(config) = configs.get(k) else { return Ok(()) };
-                    let start = Instant::now();
-                    let result = pool.install(|| -> scc::Result<_> {
-                        let mut run = SlumpFlow::new(config.clone())?;
-                        if until_t500 {
-                            // The fit needs only t500: stop there (or at rest, or at the end).
-                            let end = config.end_time;
-                            while run.observe().t500 < 0.0
-                                && run.rest_time().is_none()
-                                && run.time() < end - 1e-12
-                            {
-                                run.advance((run.time() + 0.1).min(end), |_| {})?;
-                            }
-                        } else {
-                            run.run(|_| {})?;
-                        }
-                        Ok((run.observe().clone(), run.rest_time(), start.elapsed().as_secs_f64()))
-                    });
-                    let mut done = done.lock().map_err(|_| "a worker panicked".to_string())?;
-                    (*done)(k, config, result);
-                }
-            }));
+    let run_one = |_: usize, config: &SlumpConfig| -> scc::Result<_> {
+        let start = Instant::now();
+        let mut run = SlumpFlow::new(config.clone())?;
+        if until_t500 {
+            // The fit needs only t500: stop there (or at rest, or at the end).
+            let end = config.end_time;
+            while run.observe().t500 < 0.0 && run.rest_time().is_none() && run.time() < end - 1e-12
+            {
+                run.advance((run.time() + 0.1).min(end), |_| {})?;
+            }
+        } else {
+            run.run(|_| {})?;
         }
-        for h in handles {
-            h.join().map_err(|_| "a worker thread panicked")??;
-        }
-        Ok(())
-    })
+        Ok((run.observe().clone(), run.rest_time(), start.elapsed().as_secs_f64()))
+    };
+    // Each result is handed on as it finishes (the surface writes its row at once, so a
+    // stopped grid resumes); the ordered list that comes back is not needed.
+    scc::apparatus::batch::run_concurrently(&configs, jobs, run_one, |k, result| {
+        done(k, &configs[k], result.clone())
+    });
+    Ok(())
 }
