@@ -2,7 +2,7 @@
 """Our engine against SPlisHSPlasH's DFSPH on DFSPH's own dam break, back to back on one
 machine (issue 24; docs/BENCHMARKS.md, "Side by side with DFSPH").
 
-    python3 tools/dfsph_side_by_side.py [--scc target/release/scc] [--peer ../shared/peers/splishsplash]
+    python3 tools/dfsph_side_by_side.py --peer PEER_DIR [--scc target/release/scc]
                                         [--spacing 25mm] [--end-time 1s] [--order ours-first|dfsph-first]
                                         [--out docs/benchmarks/dfsph.json] [-- extra scc sph dam-break flags]
 
@@ -95,7 +95,9 @@ def run_ours(scc, spacing, end_time, threads, extra):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scc", default=os.path.join(ROOT, "target", "release", "scc"))
-    p.add_argument("--peer", default=os.path.join(ROOT, "..", "shared", "peers", "splishsplash"))
+    p.add_argument("--peer", required=True,
+                   help="the folder of the SPlisHSPlasH build with its run.sh (the peers folder "
+                        "beside the checkout; docs/BENCHMARKS.md)")
     p.add_argument("--spacing", type=float, default=0.025, help="m")
     p.add_argument("--end-time", type=float, default=1.0, help="s")
     p.add_argument("--threads", type=int, default=2)
@@ -104,7 +106,7 @@ def main():
     p.add_argument("extra", nargs="*", help="more `scc sph dam-break` flags (after --)")
     a = p.parse_args()
     if not os.path.exists(os.path.join(a.peer, "run.sh")):
-        sys.exit(f"no peer build at {a.peer} (../shared/peers/splishsplash)")
+        sys.exit(f"no peer build at {a.peer}: no run.sh there")
     runs = {}
     for who in (["dfsph", "ours"] if a.order == "dfsph-first" else ["ours", "dfsph"]):
         print(f"# running {who} ...", file=sys.stderr, flush=True)

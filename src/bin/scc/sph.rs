@@ -1,6 +1,6 @@
 //! `scc sph`: the engine on its own verification and benchmark scenes. `scc sph dam-break`
-//! runs SPlisHSPlasH's dam break (`../shared/peers/splishsplash`) so that our side of the
-//! side-by-side benchmark (`tools/dfsph_side_by_side.sh`, docs/BENCHMARKS.md) is one command.
+//! runs SPlisHSPlasH's dam break (the scene of its peer build) so that our side of the
+//! side-by-side benchmark (`tools/dfsph_side_by_side.py`, docs/BENCHMARKS.md) is one command.
 
 use std::time::Instant;
 

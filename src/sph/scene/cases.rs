@@ -105,8 +105,8 @@ pub fn reference_layers(spacing: f64) -> usize {
     ((1.0 / spacing).round() as usize).saturating_sub(1).max(1)
 }
 
-/// SPlisHSPlasH's own dam break (its `DamBreakModel.json`, the scene of
-/// `../shared/peers/splishsplash`): a cube of `layers` particles per edge released 5 cm from
+/// SPlisHSPlasH's own dam break (its `DamBreakModel.json`, the scene of the peer build that
+/// `tools/dfsph_side_by_side.py` runs): a cube of `layers` particles per edge released 5 cm from
 /// the end wall x = 0 of a closed 4 x 1.5 x 3 m box, on the floor against the side wall
 /// y = 0, or `centred` across the width and 5 cm above the floor as the scene file places
 /// it. The box is closed like the reference's: the corner jet throws spray 3 m up.
