@@ -314,11 +314,7 @@ fn measure<const D: usize>(scene: Scene<D>, steps: u64, threads: usize) -> Measu
         let clock = Instant::now();
         for _ in 0..steps {
             let info: StepInfo = simulation.step().unwrap();
-            shares.neighbours += info.timings.neighbours;
-            shares.viscosity += info.timings.viscosity;
-            shares.pressure += info.timings.pressure;
-            shares.other += info.timings.other;
-            shares.total += info.timings.total;
+            shares.add(&info.timings);
         }
         let wall = clock.elapsed().as_secs_f64();
         Measured {
@@ -418,28 +414,22 @@ fn reference_scene_of(
         let setup = Instant::now();
         let mut simulation = Simulation::new(scene, params).unwrap();
         let setup = setup.elapsed().as_secs_f64();
-        let mut shares = Timings::default();
         let clock = Instant::now();
-        let mut steps = 0u64;
-        let mut iterations = 0usize;
-        let mut viscous_iterations = 0usize;
         let mut progress = 0.0;
         simulation
             .advance_to(simulated, |info| {
-                steps += 1;
-                iterations += info.pressure.iterations;
-                viscous_iterations += info.viscosity.iterations;
-                shares.neighbours += info.timings.neighbours;
-                shares.pressure += info.timings.pressure;
-                shares.viscosity += info.timings.viscosity;
-                shares.total += info.timings.total;
                 if verbose && info.time >= progress + 0.1 {
                     progress = info.time;
-                    eprintln!("  t = {:.2} s, step {steps}, dt {:.2e} s", info.time, info.dt);
+                    eprintln!("  t = {:.2} s, step {}, dt {:.2e} s", info.time, info.step, info.dt);
                 }
             })
             .unwrap();
         let wall = clock.elapsed().as_secs_f64();
+        // The engine's own count of the steps, CG iterations and stage times of this run.
+        let work = *simulation.work();
+        let (steps, shares) = (work.steps, work.timings);
+        let iterations = work.pressure_iterations;
+        let viscous_iterations = work.viscous_iterations;
         let n = simulation.fluid_count();
         let rate = n as f64 * steps as f64 / wall;
         let front = simulation.front_position(0).unwrap();

@@ -165,7 +165,7 @@ impl Engine {
 
     /// Relative change of fluid volume since the start, as the last step measured it
     /// ([`Simulation::last_volume_error`]: one step behind, at no cost).
-    pub fn volume_error(&self) -> f64 {
+    pub fn last_volume_error(&self) -> f64 {
         on_engine!(self, s => s.last_volume_error())
     }
 

@@ -268,7 +268,7 @@ impl Apparatus for LboxApparatus {
         previous: &LboxObservation,
     ) -> Result<LboxObservation> {
         let (fluid, kinetic, volume_error) =
-            (samples(engine), engine.kinetic_energy(), engine.volume_error());
+            (samples(engine), engine.kinetic_energy(), engine.last_volume_error());
         let g = &self.config.geometry;
         // The front is how far the concrete has advanced: once the body has reached a point
         // it has been there, even when the layer behind it thins below what the

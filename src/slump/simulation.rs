@@ -147,7 +147,7 @@ impl Apparatus for SlumpApparatus {
             blocking_step: if self.config.j_ring { step } else { 0.0 },
             centre_height: centre,
             kinetic_energy: symmetry_factor(&self.config) * engine.kinetic_energy(),
-            volume_error: engine.volume_error(),
+            volume_error: engine.last_volume_error(),
             spilled_fraction: engine.escaped() as f64 / initial,
             cone_lift_fraction: lifted,
         })

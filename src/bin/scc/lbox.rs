@@ -148,9 +148,9 @@ pub enum LboxCommand {
     /// Simulate one L-box test: a named C mix (--mix 60C) or an explicit rheology.
     ///
     /// Without --mix the rheology is the library default (mix 60C's slump fit: eta 34.0 Pa s,
-    /// tau_y 32.4 Pa, 2310 kg/m^3), changed by --viscosity, --yield-stress, --density. The final t200, t400, H1, H2,
-    /// H2/H1 are printed beside the measured (Table 5.4) and the thesis's simulated (Table 7.4)
-    /// values of a named mix.
+    /// tau_y 32.4 Pa, 2310 kg/m^3), changed by --viscosity, --yield-stress, --density. The
+    /// final t200, t400, H1, H2, H2/H1 are printed beside the measured (Table 5.4) and the
+    /// thesis's simulated (Table 7.4) values of a named mix.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// Run the C mixes and compare t200, t400, H2/H1 with the laboratory and the thesis.
@@ -682,6 +682,7 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
     let jobs = args.jobs.map(|j| j as usize).unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, |n| n.get()).min(cases.len())
     });
+    let label = |mix: &CMix, source: YieldSource| format!("{} ({})", mix.name, source.name());
     let report = |run: &MixRun| {
         if !json {
             eprintln!(
@@ -701,14 +702,11 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
         cases
             .iter()
             .map(|(source, mix)| {
-                let mut progress = ProgressLine::new(
-                    args.scene.progress,
-                    format!("{} ({})", mix.name, source.name()),
-                );
+                let mut progress = ProgressLine::new(args.scene.progress, label(mix, *source));
                 let run =
                     validation::run_mix(mix, *source, &base, |o| progress.show(o, base.end_time));
                 progress.finish();
-                let run = run.map_err(|e| format!("{} ({}): {e}", mix.name, source.name()));
+                let run = run.map_err(|e| format!("{}: {e}", label(mix, *source)));
                 if let Ok(run) = &run {
                     report(run);
                 }
@@ -725,7 +723,7 @@ fn validate(args: ValidateArgs, json: bool) -> CliResult {
             jobs,
             |_, (source, mix)| {
                 validation::run_mix(mix, *source, &base, |_| {})
-                    .map_err(|e| format!("{} ({}): {e}", mix.name, source.name()))
+                    .map_err(|e| format!("{}: {e}", label(mix, *source)))
             },
             |_, run| {
                 if let Ok(run) = run {

@@ -45,8 +45,8 @@ pub struct DamBreakArgs {
     #[arg(long, default_value_t = 1e-4)]
     pressure_tolerance: f64,
     /// Worker threads (default: rayon's, one per core).
-    #[arg(long)]
-    threads: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    threads: Option<u64>,
     /// Print the time and step count every 0.1 s of simulated time on stderr.
     #[arg(long)]
     progress: bool,
@@ -130,9 +130,6 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
         )
         .into());
     }
-    if let Some(0) = args.threads {
-        return Err("--threads must be at least 1".into());
-    }
     let params = Params::<3> {
         smoothing_ratio: args.smoothing_ratio,
         cfl: args.cfl,
@@ -140,7 +137,9 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
         pressure_tolerance: args.pressure_tolerance,
         ..Params::default()
     };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads.unwrap_or(0)).build()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.map_or(0, |t| t as usize))
+        .build()?;
     let threads = pool.current_num_threads();
     let report = pool.install(|| -> Result<DamBreakReport, scc::Error> {
         let setup = Instant::now();
