@@ -174,17 +174,27 @@ impl<A: Apparatus> CoSimModel for ApparatusFmu<A> {
         // together and the configuration validated once, by the same check every interface
         // uses, so no value is accepted here that the run would refuse later, and the order
         // of the values in one call does not matter.
-        // Each value must also be acceptable on its own, applied to the configuration as it
-        // was before the call: a call naming one variable twice would otherwise let a valid
-        // later value hide an invalid earlier one (found by the fmpy state machine:
-        // setReal([vr, vr], [0.0, 9.0]) for the plastic viscosity).
+        // Each value must also be acceptable on its own: a call naming one variable twice
+        // would otherwise let a valid later value hide an invalid earlier one (found by the
+        // fmpy state machine: setReal([vr, vr], [0.0, 9.0]) for the plastic viscosity). On
+        // its own means against the configuration before the call or, where that refuses it,
+        // against the apparatus's default one: a value refused only by a rule across
+        // variables (aggregates need 3D, and the instance is in 2D) is the joint check's to
+        // judge on the final configuration, so setBoolean([aggregates, aggregates],
+        // [true, false]) in 2D is accepted, as setting the two in turn would be (also found
+        // by the state machine).
         let before = (self.config.clone(), self.inputs_changed);
+        let acceptable_alone = |reference: u32, value: Value| -> Result<()> {
+            let alone_in = |mut config: A::Config| -> Result<()> {
+                apply_to::<A>(&mut config, reference, value)?;
+                A::validate(&config)
+            };
+            alone_in(before.0.clone()).or_else(|e| alone_in(A::Config::default()).map_err(|_| e))
+        };
         let result = values
             .iter()
             .try_for_each(|&(reference, value)| {
-                let mut alone = before.0.clone();
-                apply_to::<A>(&mut alone, reference, value)?;
-                A::validate(&alone)?;
+                acceptable_alone(reference, value)?;
                 self.apply(reference, value)
             })
             .and_then(|()| A::validate(&self.config));
@@ -329,5 +339,22 @@ mod tests {
         assert!(refused.unwrap_err().message().contains("plastic_viscosity"));
         model.set_all(&[(vr, Value::Real(1.0)), (vr, Value::Real(10.0))]).unwrap();
         assert_eq!(model.get(vr), Value::Real(10.0), "the last of two valid values wins");
+    }
+
+    /// A value refused only by a rule across variables is judged on the final configuration:
+    /// aggregates on then off in a 2D instance is accepted, aggregates on alone is not (found
+    /// by the state machine of tests/python).
+    #[test]
+    fn a_value_refused_only_with_another_variable_is_judged_on_the_final_configuration() {
+        let mut model = ApparatusFmu::<LboxApparatus>::factory();
+        let dimension = crate::fmi::served::value_reference("SccLBox", "dimension").unwrap();
+        let aggregates = crate::fmi::served::value_reference("SccLBox", "aggregates").unwrap();
+        model.set_all(&[(dimension, Value::Integer(2))]).unwrap();
+        let on_off = [(aggregates, Value::Boolean(true)), (aggregates, Value::Boolean(false))];
+        model.set_all(&on_off).unwrap();
+        assert_eq!(model.get(aggregates), Value::Boolean(false));
+        let refused = model.set_all(&[(aggregates, Value::Boolean(true))]);
+        assert!(refused.unwrap_err().message().contains("3D"));
+        assert_eq!(model.get(aggregates), Value::Boolean(false), "nothing of it is applied");
     }
 }
