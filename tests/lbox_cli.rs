@@ -174,6 +174,27 @@ fn json_run_reports_the_mix_data_and_the_rheology_fitted_to_its_slump_test() {
 
 /// A symmetric 3D run takes the half width with its mirror unless --full-width asks otherwise.
 #[test]
+fn the_step_rule_is_reported_and_bounds_the_steps() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["--json", "lbox", "run", "--dim", "2", "--spacing", "25mm"];
+        args.extend(["--end-time", "0.5s", "--no-stop"]);
+        args.extend(extra);
+        let o = scc(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let steps = v["engine"]["steps"].as_u64().unwrap();
+        (v["step"]["cfl"].as_f64().unwrap(), v["step"]["max_dt"].as_f64().unwrap(), steps)
+    };
+    let (cfl, max_dt, default_steps) = run(&[]);
+    assert_eq!((cfl, max_dt), (0.25, 0.01), "the engine's rule is the default");
+    let (cfl, max_dt, fine_steps) = run(&["--cfl", "0.125", "--max-dt", "2.5ms"]);
+    assert_eq!((cfl, max_dt), (0.125, 0.0025));
+    // 0.5 s in steps of at most 2.5 ms: at least 200 of them, and more than the default's.
+    assert!(fine_steps >= 200, "{fine_steps} steps");
+    assert!(fine_steps > default_steps, "{fine_steps} against {default_steps}");
+}
+
+#[test]
 fn full_width_doubles_the_particles_of_the_mirrored_half() {
     let particles = |extra: &[&str]| {
         let mut args = vec!["--json", "lbox", "run", "--spacing", "25mm", "--end-time", "0.01"];
@@ -234,7 +255,7 @@ fn validate_prints_and_writes_the_table_for_a_subset_of_mixes() {
 
 #[test]
 fn bad_arguments_are_named_and_exit_2() {
-    let cases: [(&[&str], &str); 14] = [
+    let cases: [(&[&str], &str); 16] = [
         (&["lbox", "run", "--mix", "99Z"], "--mix 99Z"),
         (&["lbox", "run", "--spacing", "1mm"], "max_particles"),
         (&["lbox", "run", "--gate-lift-time", "1ms"], "--gate-lift-time"),
@@ -247,6 +268,8 @@ fn bad_arguments_are_named_and_exit_2() {
         (&["lbox", "run", "--gate-lift-time", "nan"], "--gate-lift-time"),
         (&["lbox", "run", "--wall-yield-stress=-3Pa"], "--wall-yield-stress"),
         (&["lbox", "run", "--dim", "2", "--aggregates"], "--aggregates"),
+        (&["lbox", "run", "--cfl", "2"], "--cfl"),
+        (&["lbox", "run", "--dim", "2", "--max-dt", "1s"], "max_dt"),
         (&["lbox", "validate", "--mixes", "40C,99Z"], "--mixes 99Z"),
         (&["lbox", "aggregates", "--mix", "30C"], "--mix 30C"),
     ];

@@ -20,7 +20,7 @@ use std::time::Duration;
 use super::{SccStatus, guard, input, output, write};
 use crate::apparatus::{Dimension, RunControl};
 use crate::lbox::Lbox;
-use crate::lbox::config::{DEFAULT_MAX_PARTICLES, LboxConfig, LboxObservation};
+use crate::lbox::config::{DEFAULT_MAX_PARTICLES, LboxConfig, LboxObservation, StepRule};
 use crate::lbox::gate::LiftProfile;
 use crate::lbox::geometry::{BarLayout, LboxGeometry};
 use crate::{Error, Result};
@@ -231,6 +231,7 @@ impl TryFrom<&SccLboxConfig> for LboxConfig {
             // The C struct's layout is the contract (c-api.md): C callers get the default,
             // the mix's own yield stress.
             wall_slip_yield_stress: None,
+            step: StepRule::default(),
             spacing: c.particle_spacing,
             dimension: Dimension::from_count(c.dimension as i64)?,
             aggregates: flag("aggregates", c.aggregates)?,

@@ -96,6 +96,43 @@ pub struct LboxConfig {
     /// Most particles (fluid and walls) a run may make: a finer spacing is refused before
     /// anything is allocated ([`LboxConfig::size_estimate`]).
     pub max_particles: usize,
+    /// The time-step rule. Not in the C struct or the FMU (their layouts are the
+    /// contract): those runs take the default.
+    #[serde(default)]
+    pub step: StepRule,
+}
+
+/// The step rule of an L-box run: the SPH engine's CFL number and largest step. The steps
+/// are also cut at every 5 ms sample of the measurement.
+///
+/// The default (the engine's: CFL 0.25, at most 10 ms) is the one the validation tables were
+/// made with. At their 12.5 mm it is converged: a 4-8x finer step moves t200 by 2.5 %, t400
+/// by 1.6 % and H2/H1 by 0.006 (3D, eta 70 Pa s, tau_y 30 Pa, to 4 s). At 16.7 mm no rule
+/// is: t200 and H2/H1 scatter with the step (0.51-0.77 s, 0.34-0.66), t400 moves by 3-5 %
+/// (docs/BENCHMARKS.md, "The L-box's step"). A smaller step is how a run is checked.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepRule {
+    /// CFL number `dt <= cfl r0 / v_max`, in `[0.01, 1]`.
+    pub cfl: f64,
+    /// Largest step, s, in `(0, 0.1]`.
+    pub max_dt: f64,
+}
+
+impl Default for StepRule {
+    fn default() -> Self {
+        let engine = crate::sph::Params::<3>::default();
+        StepRule { cfl: engine.cfl, max_dt: engine.max_dt }
+    }
+}
+
+impl StepRule {
+    /// Checks both fields.
+    pub fn validate(&self) -> Result<()> {
+        check::in_range("cfl", self.cfl, 0.01, 1.0)?;
+        check::in_range("max_dt", self.max_dt, 0.0, 0.1)?;
+        check::positive("max_dt", self.max_dt)?;
+        Ok(())
+    }
 }
 
 impl Default for LboxConfig {
@@ -117,6 +154,7 @@ impl Default for LboxConfig {
             end_time: 10.0,
             stop_when_at_rest: true,
             max_particles: DEFAULT_MAX_PARTICLES,
+            step: StepRule::default(),
         }
     }
 }
@@ -149,6 +187,7 @@ impl LboxConfig {
         }
         check::positive("particle_spacing", self.spacing)?;
         check::positive("end_time", self.end_time)?;
+        self.step.validate()?;
         let g = &self.geometry;
         let r0 = effective_spacing(self.spacing);
         for (name, length) in [

@@ -100,6 +100,8 @@ fn params<const D: usize>(config: &LboxConfig) -> Params<D> {
             footprint_max: scene::point(g.channel_length + t, g.width + t, 0.0),
             wall_top: g.channel_height,
         }),
+        cfl: config.step.cfl,
+        max_dt: config.step.max_dt,
         ..Params::default()
     }
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use scc::apparatus::batch::run_concurrently;
 use scc::apparatus::table::{self, CsvNames};
 use scc::apparatus::{Apparatus, Dimension};
-use scc::lbox::config::{LboxConfig, LboxObservation};
+use scc::lbox::config::{LboxConfig, LboxObservation, StepRule};
 use scc::lbox::gate::LiftProfile;
 use scc::lbox::geometry::{BarLayout, LboxGeometry};
 use scc::lbox::mixes::{CMix, YieldSource, c_mix, c_mixes};
@@ -98,6 +98,15 @@ pub struct SceneArgs {
     /// Papanastasiou regularisation exponent m of Eq. 3.5, s.
     #[arg(long, value_parser = regularisation)]
     regularisation: Option<f64>,
+    /// CFL number of the step rule, dt <= cfl r0 / v_max (0.01-1) [default: 0.25, the
+    /// engine's and the validation tables'; converged at 12.5 mm, not at 16.7 mm, so a
+    /// smaller one checks a run against its step: docs/BENCHMARKS.md, "The L-box's step"].
+    #[arg(long, value_parser = cfl)]
+    cfl: Option<f64>,
+    /// Largest step, e.g. 2.5ms (at most 100ms) [default: 10ms; the steps are also cut at
+    /// every 5 ms sample].
+    #[arg(long, value_parser = time_positive)]
+    max_dt: Option<f64>,
     /// Seed of the random aggregate placement.
     #[arg(long)]
     seed: Option<u64>,
@@ -138,6 +147,10 @@ impl SceneArgs {
             seed: self.seed.unwrap_or(d.seed),
             spacing: spacing.unwrap_or(d.spacing),
             max_particles: self.max_particles.unwrap_or(d.max_particles),
+            step: StepRule {
+                cfl: self.cfl.unwrap_or(d.step.cfl),
+                max_dt: self.max_dt.unwrap_or(d.step.max_dt),
+            },
             ..d
         })
     }
@@ -375,6 +388,8 @@ struct RunReport {
     spacing: f64,
     particles: usize,
     half_width: bool,
+    /// The step rule (CFL number, largest step in s).
+    step: StepRule,
     wall_time: f64,
     /// The engine's steps, CG iterations and stage times.
     engine: scc::sph::Work,
@@ -523,6 +538,7 @@ fn run_one(args: RunArgs, json: bool) -> CliResult {
         spacing: lbox.spacing(),
         particles: lbox.fluid_count(),
         half_width: lbox.is_half_width(),
+        step: lbox.config().step,
         wall_time,
         engine: lbox.engine().work(),
         rest_time: lbox.rest_time(),
@@ -562,10 +578,12 @@ fn print_run(r: &RunReport) {
         r.dimension
     );
     println!(
-        "  {} particles at {:.2} mm{}, wall time {:.1} s",
+        "  {} particles at {:.2} mm{}, CFL {}, steps of at most {} ms, wall time {:.1} s",
         r.particles,
         r.spacing * 1e3,
         if r.half_width { ", half width (symmetry plane)" } else { "" },
+        r.step.cfl,
+        r.step.max_dt * 1e3,
         r.wall_time
     );
     println!("{:<14} {:>13} {:>13} {:>13}", "", "simulated", "measured", "thesis SPH");

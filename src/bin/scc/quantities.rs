@@ -43,6 +43,15 @@ pub fn density(s: &str) -> Result<f64, String> {
 pub fn friction(s: &str) -> Result<f64, String> {
     non_negative(s, FRICTION)
 }
+/// A CFL number in [0.01, 1].
+pub fn cfl(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if (0.01..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("the CFL number must lie in [0.01, 1], got {s}"))
+    }
+}
 pub fn regularisation(s: &str) -> Result<f64, String> {
     positive(s, TIME)
 }
