@@ -134,7 +134,7 @@ impl CoarseLevel {
                         if other == own {
                             continue;
                         }
-                        let a = list.laplacian[k];
+                        let a = f64::from(list.laplacian[k]);
                         diagonal_sum += a;
                         if other == NONE {
                             continue;
@@ -255,8 +255,9 @@ mod tests {
         let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
         let list = NeighbourList::build(&positions, n, &[&grid], &kernel, r0 * r0, &p);
         let active: Vec<bool> = positions.iter().map(|x| x[1] < 47.0 * r0 - 1e-9).collect();
-        let diagonal: Vec<f64> =
-            (0..n).map(|i| list.fluid_pairs(i).map(|k| list.laplacian[k]).sum()).collect();
+        let diagonal: Vec<f64> = (0..n)
+            .map(|i| list.fluid_pairs(i).map(|k| f64::from(list.laplacian[k])).sum())
+            .collect();
         (positions, list, active, diagonal)
     }
 
@@ -270,7 +271,7 @@ mod tests {
                 shift * diagonal[i] * p[i]
                     + list
                         .fluid_pairs(i)
-                        .map(|k| list.laplacian[k] * (p[i] - p[list.index[k] as usize]))
+                        .map(|k| f64::from(list.laplacian[k]) * (p[i] - p[list.index[k] as usize]))
                         .sum::<f64>()
             } else {
                 0.0

@@ -77,7 +77,7 @@ pub fn compute<const D: usize>(
             let mut concentration = Vector::<D>::zeros();
             for k in list.pairs(i) {
                 let r = list.offset[k];
-                let f = list.gradient[k];
+                let f = f64::from(list.gradient[k]);
                 let w = list.kernel_value(k);
                 density += w;
                 if k < list.wall_start[i] {
@@ -155,7 +155,8 @@ mod tests {
             let mut gradient = Vector::<2>::zeros();
             for k in list.pairs(i) {
                 let j = list.index[k] as usize;
-                let grad_w = geometry.correction[i] * (list.offset[k] * list.gradient[k]);
+                let grad_w =
+                    geometry.correction[i] * (list.offset[k] * f64::from(list.gradient[k]));
                 gradient += grad_w * (r0 * r0 * (field(&positions[j]) - field(&positions[i])));
             }
             assert!((gradient - Vector::<2>::new(3.0, -2.0)).norm() < 1e-9, "{gradient}");

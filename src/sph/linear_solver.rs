@@ -7,7 +7,7 @@
 //! weights of the neighbour list, which already is the sparsity pattern. Assembling a faer
 //! sparse matrix each step would copy the same numbers into a second structure (index
 //! arrays plus values, about twice the bytes per pair) only to multiply with it ~50-200
-//! times; the matrix-free product streams 12 bytes per pair instead, and it parallelises
+//! times; the matrix-free product streams 8 bytes per pair instead (a u32 index and an f32 weight), and it parallelises
 //! per row with rayon without a transpose.
 //!
 //! Reductions (dot products) are summed in fixed chunks and then sequentially, so a solve

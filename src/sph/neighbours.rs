@@ -462,11 +462,16 @@ pub struct NeighbourList<const D: usize> {
     /// ([`NeighbourList::kernel_value`]) instead of stored: read once a step, in the kernel
     /// sums, it cost 8 bytes a pair (15 % of the list) for one square root.
     pub smoothing: Option<Wendland<D>>,
-    /// `F(r_ij) = W'(r)/r`, so `grad_i W_ij = F r_ij`.
-    pub gradient: Vec<f64>,
+    /// `F(r_ij) = W'(r)/r`, so `grad_i W_ij = F r_ij`, stored in f32 (read as f64). Every
+    /// sum that uses it reads the same rounded value, so what is exact by construction stays
+    /// exact: the corrected gradient of a linear field (its moment matrix is summed from the
+    /// same F), the symmetry of the operators (pair `ij` and pair `ji` round alike).
+    pub gradient: Vec<f32>,
     /// Shao-Lo Laplacian weight `a_ij = -2 V_j F r^2 / ((r^2 + 0.01 h^2) c) >= 0`, with `c` the
     /// lattice calibration of `Wendland::lattice_laplacian_moment`.
-    pub laplacian: Vec<f64>,
+    /// Stored in f32 as `gradient` is: the pressure matrix is then perturbed by 3e-8 relative,
+    /// against its solve's tolerance of 1e-6.
+    pub laplacian: Vec<f32>,
     /// Which mirror image of fluid particle `index` the pair's neighbour is ([`Mirrors`];
     /// 0: the particle itself). An image's velocity is seen reflected
     /// ([`NeighbourList::seen_velocity`]).
@@ -506,8 +511,8 @@ struct Region<'a, const D: usize> {
     index: &'a mut [u32],
     offset: &'a mut [Vector<D>],
     image: &'a mut [u8],
-    gradient: &'a mut [f64],
-    laplacian: &'a mut [f64],
+    gradient: &'a mut [f32],
+    laplacian: &'a mut [f32],
     /// Pairs found so far (may exceed the region, which then only counts).
     used: usize,
 }
@@ -526,9 +531,9 @@ impl<const D: usize> Region<'_, D> {
         self.index[k] = j;
         self.offset[k] = r;
         self.image[k] = image;
-        self.gradient[k] = f;
+        self.gradient[k] = f as f32;
         self.laplacian[k] =
-            -2.0 * pair.particle_volume * f * r2 / (r2 + pair.eps) * pair.calibration;
+            (-2.0 * pair.particle_volume * f * r2 / (r2 + pair.eps) * pair.calibration) as f32;
     }
 }
 
@@ -621,8 +626,8 @@ impl<const D: usize> NeighbourList<D> {
         list
     }
 
-    /// [`NeighbourList::build`] into this list's storage. A list is ~50 bytes per pair
-    /// (200 MB for the 59k-particle reference scene); allocating it afresh every step costs
+    /// [`NeighbourList::build`] into this list's storage. A list is 37 bytes a pair
+    /// (about 70 MB for the 59k-particle reference scene at h/r0 = 1.0); allocating it afresh every step costs
     /// page faults that measured 20 % of the step, so the buffers are kept.
     // Longer than 120 lines: one pass of the hottest loop of a step, whose chunks write into
     // regions borrowed from six arrays of the list at once; cut apart, the regions, the
@@ -817,7 +822,7 @@ impl<const D: usize> NeighbourList<D> {
     /// Bytes held by the list.
     pub fn memory_bytes(&self) -> usize {
         let pairs = self.index.len();
-        pairs * (4 + 8 * D + 8 * 2 + 1) + 24 * self.start.len()
+        pairs * (4 + 8 * D + 4 * 2 + 1) + 24 * self.start.len()
     }
 
     /// The velocity that fluid pair `k` presents, given its particle's velocity `v`: `v`
@@ -950,8 +955,12 @@ mod tests {
                                     l.index[k],
                                     l.offset[k].map(f64::to_bits),
                                     l.image[k],
-                                    [l.kernel_value(k), l.gradient[k], l.laplacian[k]]
-                                        .map(f64::to_bits),
+                                    [
+                                        l.kernel_value(k),
+                                        l.gradient[k].into(),
+                                        l.laplacian[k].into(),
+                                    ]
+                                    .map(f64::to_bits),
                                 )
                             })
                             .collect();

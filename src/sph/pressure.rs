@@ -114,7 +114,7 @@ pub fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>) -> 
             let mut divergence = 0.0;
             for k in list.fluid_pairs(i) {
                 let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
-                divergence += (vj - vi).dot(&(b * list.offset[k])) * list.gradient[k];
+                divergence += (vj - vi).dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
             }
             for k in list.wall_pairs(i) {
                 let (w, body) = walls.of(list.index[k] as usize);
@@ -125,7 +125,8 @@ pub fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>) -> 
                 // tangential part would leak in through the off-diagonal terms of B at a
                 // truncated neighbourhood (the tip of a surge) and feed back on its speed.
                 let approach = (wall_velocity - vi).dot(&normal);
-                divergence += approach * normal.dot(&(b * list.offset[k])) * list.gradient[k];
+                divergence +=
+                    approach * normal.dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
             }
             divergence * problem.volume
         })
@@ -143,7 +144,7 @@ pub fn solve<const D: usize>(
     let n = list.len();
     let diagonal: Vec<f64> = (0..n)
         .into_par_iter()
-        .map(|i| list.fluid_pairs(i).map(|k| list.laplacian[k]).sum())
+        .map(|i| list.fluid_pairs(i).map(|k| f64::from(list.laplacian[k])).sum())
         .collect();
     let active: Vec<bool> = (0..n)
         .into_par_iter()
@@ -181,7 +182,7 @@ pub fn solve<const D: usize>(
                 + weights
                     .iter()
                     .zip(neighbours)
-                    .map(|(a, &j)| a * (pi - p[j as usize]))
+                    .map(|(&a, &j)| f64::from(a) * (pi - p[j as usize]))
                     .sum::<f64>()
         } else {
             0.0
@@ -257,12 +258,12 @@ fn right_hand_side<const D: usize>(problem: &PressureProblem<'_, D>, active: &[b
             let mut wall_term = 0.0;
             let mut first_moment = Vector::<D>::zeros();
             for k in list.pairs(i) {
-                first_moment -= list.offset[k] * list.laplacian[k];
+                first_moment -= list.offset[k] * f64::from(list.laplacian[k]);
             }
             wall_term -= first_moment.dot(&problem.deferred_gradient);
             for k in list.wall_pairs(i) {
                 let (_, body) = problem.walls.of(list.index[k] as usize);
-                wall_term += list.laplacian[k]
+                wall_term += f64::from(list.laplacian[k])
                     * (mirror_pressure(
                         0.0,
                         rho,
@@ -327,7 +328,7 @@ fn wall_gradient<const D: usize>(
             let mut sum = Vector::<D>::zeros();
             for k in list.fluid_pairs(i) {
                 let j = list.index[k] as usize;
-                sum += list.offset[k] * ((pressure[j] - pi) * list.gradient[k]);
+                sum += list.offset[k] * ((pressure[j] - pi) * f64::from(list.gradient[k]));
             }
             if let Some(walls) = walls {
                 for k in list.wall_pairs(i) {
@@ -338,7 +339,7 @@ fn wall_gradient<const D: usize>(
                         &body.gravity_minus_acceleration,
                         &-list.offset[k],
                     );
-                    sum += list.offset[k] * (difference * list.gradient[k]);
+                    sum += list.offset[k] * (difference * f64::from(list.gradient[k]));
                 }
             }
             correction[i] * sum * volume

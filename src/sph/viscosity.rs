@@ -75,7 +75,7 @@ pub fn shear_rates<const D: usize>(
             let mut grad = Matrix::<D>::zeros();
             for k in list.fluid_pairs(i) {
                 let vj = list.seen_velocity(k, &velocity[list.index[k] as usize]);
-                grad += (vj - vi) * (list.offset[k] * list.gradient[k]).transpose();
+                grad += (vj - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
             }
             for k in list.wall_pairs(i) {
                 let (w, body) = walls.of(list.index[k] as usize);
@@ -88,7 +88,7 @@ pub fn shear_rates<const D: usize>(
                     spacing,
                     previous_viscosity.get(i).copied().unwrap_or(f64::INFINITY),
                 );
-                grad += (ghost - vi) * (list.offset[k] * list.gradient[k]).transpose();
+                grad += (ghost - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
             }
             let grad = grad * correction[i].transpose() * volume;
             let strain = (grad + grad.transpose()) * 0.5;
@@ -139,7 +139,7 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
         WallCondition::NoSlip => {
             let distance = list.offset[k].dot(normal) - problem.walls.depth[w];
             let beta = no_slip_factor(problem.walls.depth[w], distance, problem.spacing);
-            (list.laplacian[k] * problem.viscosity[i] * beta, 0.0)
+            (f64::from(list.laplacian[k]) * problem.viscosity[i] * beta, 0.0)
         }
         WallCondition::FreeSlip => (0.0, 0.0),
         WallCondition::NavierSlip { coefficient, yield_stress } => {
@@ -155,7 +155,7 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
                 coefficient,
                 yield_stress,
             );
-            (0.0, list.laplacian[k] * problem.viscosity[i] * beta)
+            (0.0, f64::from(list.laplacian[k]) * problem.viscosity[i] * beta)
         }
     }
 }
@@ -189,8 +189,9 @@ pub fn solve<const D: usize>(
     let coefficients: Vec<f64> = (0..n)
         .into_par_iter()
         .flat_map_iter(|i| {
-            list.fluid_pairs(i)
-                .map(move |k| scale * list.laplacian[k] * pair_viscosity(i, list.index[k] as usize))
+            list.fluid_pairs(i).map(move |k| {
+                scale * f64::from(list.laplacian[k]) * pair_viscosity(i, list.index[k] as usize)
+            })
         })
         .collect();
     // Per particle: the Jacobi preconditioner, the right-hand side with the walls' known
