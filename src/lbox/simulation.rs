@@ -86,6 +86,17 @@ fn samples(engine: &Engine) -> Vec<FluidSample> {
     engine.positions_3d().into_iter().map(|position| FluidSample { position, volume }).collect()
 }
 
+/// Width of the pressure solve's coarse aggregates in a 3D L-box, in particle spacings, and
+/// the fewest aggregates for which the coarse level is built. The engine's defaults (4 r0,
+/// 100) leave the half-width L-box on Jacobi, whose iterations grow with the 36 particles of
+/// the filled hopper. Since the two-level solve makes no more passes an iteration than
+/// Jacobi (`linear_solver::two_level_conjugate_gradient`), aggregates of 3 r0 halve the
+/// pressure iterations of the 16.7 mm and 12.5 mm half-width runs (43 -> 23 and 58 -> 23 a
+/// step) and pay from 16 aggregates on (docs/BENCHMARKS.md, "Two-level pressure
+/// preconditioner"). 2D keeps the engine's defaults (not measured).
+const COARSE_CELLS_3D: f64 = 3.0;
+const COARSE_MIN_AGGREGATES_3D: usize = 16;
+
 /// Solver parameters of an L-box run. Concrete that leaves the box over the top of a wall
 /// (a fast surge runs up the 150 mm end wall and can splash over it, as in the lab) is lost
 /// from the apparatus and counted ([`Lbox::spilled`]); leaving below the wall tops is still an
@@ -102,7 +113,20 @@ fn params<const D: usize>(config: &LboxConfig) -> Params<D> {
         }),
         cfl: config.step.cfl,
         max_dt: config.step.max_dt,
-        ..Params::default()
+        ..three_dimensional_coarse_level(Params::default())
+    }
+}
+
+/// The L-box's coarse level ([`COARSE_CELLS_3D`]) in 3D; 2D unchanged.
+fn three_dimensional_coarse_level<const D: usize>(engine: Params<D>) -> Params<D> {
+    if D == 3 {
+        Params {
+            pressure_coarse_cells: COARSE_CELLS_3D,
+            pressure_coarse_min_aggregates: COARSE_MIN_AGGREGATES_3D,
+            ..engine
+        }
+    } else {
+        engine
     }
 }
 
@@ -523,5 +547,42 @@ impl Run<LboxApparatus> {
     /// The aggregates (empty when they are off).
     pub fn aggregates(&self) -> &[Aggregate] {
         self.apparatus.aggregates()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_half_width_3d_lbox_solves_its_pressure_on_two_levels() {
+        // The co-simulation spacing's half width has about 1,300 particles: with the
+        // engine's aggregates (4 r0, at least 100) it would stay on Jacobi.
+        let config = LboxConfig { spacing: 0.0167, ..LboxConfig::default() };
+        let (_, mut engine) = LboxApparatus::build_on(config, Some(true)).unwrap();
+        let mut coarse = Vec::new();
+        engine
+            .advance_while(0.05, |info| {
+                coarse.push(info.pressure.coarse_unknowns);
+                true
+            })
+            .unwrap();
+        assert!(!coarse.is_empty());
+        assert!(coarse.iter().all(|&m| m >= COARSE_MIN_AGGREGATES_3D), "{coarse:?}");
+        // 2D keeps the engine's defaults: the slice of the same box has too few aggregates.
+        let config = LboxConfig {
+            spacing: 0.0167,
+            dimension: crate::apparatus::Dimension::Two,
+            ..LboxConfig::default()
+        };
+        let (_, mut engine) = LboxApparatus::build_on(config, None).unwrap();
+        let mut coarse = Vec::new();
+        engine
+            .advance_while(0.05, |info| {
+                coarse.push(info.pressure.coarse_unknowns);
+                true
+            })
+            .unwrap();
+        assert!(coarse.iter().all(|&m| m == 0), "{coarse:?}");
     }
 }

@@ -14,6 +14,7 @@
 //! coarse rows of aggregates next to them carry it through `A`'s couplings.
 
 use super::Vector;
+use super::linear_solver::{CoarseSpace, NO_AGGREGATE};
 use super::neighbours::NeighbourList;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{SymbolicCholesky, factorize_symbolic_cholesky};
@@ -32,7 +33,11 @@ pub struct CoarseLevel {
     factor: Vec<f64>,
 }
 
-const NONE: u32 = u32::MAX;
+const NONE: u32 = NO_AGGREGATE;
+
+/// Members below which the restriction runs on the calling thread: a parallel pass over a
+/// few thousand loads costs more than the loads.
+const SEQUENTIAL_MEMBERS: usize = 16_384;
 
 impl CoarseLevel {
     /// Builds `A_c` for the operator `(A p)_i = shift d_i p_i + sum_k a_k (p_i - p_j(k))`
@@ -120,41 +125,42 @@ impl CoarseLevel {
         // consecutive neighbours mostly share an aggregate.
         let rows: Vec<Vec<(u32, f64)>> = (0..m)
             .into_par_iter()
-            .map(|c| {
-                let own = c as u32;
-                let mut diagonal_sum = 0.0;
-                let mut row: Vec<(u32, f64)> = Vec::new();
-                let mut last = 0;
-                for &i in &members[member_start[c]..member_start[c + 1]] {
-                    let i = i as usize;
-                    diagonal_sum += shift * diagonal[i];
-                    for k in list.fluid_pairs(i) {
-                        let j = list.index[k] as usize;
-                        let other = aggregate[j];
-                        if other == own {
-                            continue;
+            .map_init(
+                || vec![NONE; m],
+                |slot, c| {
+                    let own = c as u32;
+                    let mut diagonal_sum = 0.0;
+                    let mut row: Vec<(u32, f64)> = Vec::new();
+                    for &i in &members[member_start[c]..member_start[c + 1]] {
+                        let i = i as usize;
+                        diagonal_sum += shift * diagonal[i];
+                        for k in list.fluid_pairs(i) {
+                            let j = list.index[k] as usize;
+                            let other = aggregate[j];
+                            if other == own {
+                                continue;
+                            }
+                            let a = f64::from(list.laplacian[k]);
+                            diagonal_sum += a;
+                            if other == NONE {
+                                continue;
+                            }
+                            let at = &mut slot[other as usize];
+                            if *at == NONE {
+                                *at = row.len() as u32;
+                                row.push((other, 0.0));
+                            }
+                            row[*at as usize].1 -= a;
                         }
-                        let a = f64::from(list.laplacian[k]);
-                        diagonal_sum += a;
-                        if other == NONE {
-                            continue;
-                        }
-                        if row.get(last).is_none_or(|e| e.0 != other) {
-                            last = match row.iter().position(|e| e.0 == other) {
-                                Some(at) => at,
-                                None => {
-                                    row.push((other, 0.0));
-                                    row.len() - 1
-                                }
-                            };
-                        }
-                        row[last].1 -= a;
                     }
-                }
-                row.push((own, diagonal_sum));
-                row.sort_by_key(|e| e.0);
-                row
-            })
+                    for e in &row {
+                        slot[e.0 as usize] = NONE;
+                    }
+                    row.push((own, diagonal_sum));
+                    row.sort_by_key(|e| e.0);
+                    row
+                },
+            )
             .collect();
         let mut col_ptr = Vec::with_capacity(m + 1);
         let mut row_idx = Vec::new();
@@ -235,11 +241,52 @@ impl CoarseLevel {
     }
 }
 
+impl CoarseSpace for CoarseLevel {
+    fn aggregates(&self) -> &[u32] {
+        &self.aggregate
+    }
+
+    fn aggregate_count(&self) -> usize {
+        self.len()
+    }
+
+    fn restrict(&self, r: &[f64], coarse: &mut [f64]) {
+        let sum = |c: usize| -> f64 {
+            self.members[self.member_start[c]..self.member_start[c + 1]]
+                .iter()
+                .map(|&i| r[i as usize])
+                .sum()
+        };
+        if self.members.len() < SEQUENTIAL_MEMBERS {
+            coarse.iter_mut().enumerate().for_each(|(c, v)| *v = sum(c));
+        } else {
+            coarse.par_iter_mut().enumerate().for_each(|(c, v)| *v = sum(c));
+        }
+    }
+
+    fn solve_in_place(&self, coarse: &mut [f64]) {
+        let m = coarse.len();
+        let llt = faer::sparse::linalg::cholesky::LltRef::<'_, usize, f64>::new(
+            &self.symbolic,
+            &self.factor,
+        );
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(coarse, m, 1),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+        );
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sph::kernel::Wendland;
-    use crate::sph::linear_solver::{conjugate_gradient, preconditioned_conjugate_gradient};
+    use crate::sph::linear_solver::{
+        conjugate_gradient, preconditioned_conjugate_gradient, two_level_conjugate_gradient,
+    };
     use crate::sph::neighbours::{CellGrid, Periodicity};
 
     /// A 2D lattice column, 24 x 48 particles, its top row Dirichlet: the pressure operator's
@@ -308,6 +355,89 @@ mod tests {
         for i in (0..n).filter(|&i| !active[i]) {
             assert_eq!(two_level[i], 0.0);
         }
+    }
+
+    /// The pressure operator of [`column`] and its Jacobi inverse.
+    fn operator(
+        list: &NeighbourList<2>,
+        active: &[bool],
+        diagonal: &[f64],
+        shift: f64,
+    ) -> (impl Fn(usize, &[f64]) -> f64 + Sync, Vec<f64>) {
+        let apply = move |i: usize, p: &[f64]| {
+            if active[i] {
+                shift * diagonal[i] * p[i]
+                    + list
+                        .fluid_pairs(i)
+                        .map(|k| f64::from(list.laplacian[k]) * (p[i] - p[list.index[k] as usize]))
+                        .sum::<f64>()
+            } else {
+                0.0
+            }
+        };
+        let inverse = (0..active.len())
+            .map(|i| if active[i] { 1.0 / ((1.0 + shift) * diagonal[i]) } else { 0.0 })
+            .collect();
+        (apply, inverse)
+    }
+
+    #[test]
+    fn the_fused_two_level_solve_is_the_general_one_rearranged() {
+        // The fused iteration forms r.z from r^2/d and the coarse vectors instead of a stored
+        // z: the same CG in exact arithmetic, so the same iterations and the same solution
+        // to the tolerance's precision, from a warm start as from zero.
+        let (positions, list, active, diagonal) = column();
+        let n = positions.len();
+        let shift = 1e-6;
+        let (apply, inverse) = operator(&list, &active, &diagonal, shift);
+        let b: Vec<f64> = (0..n)
+            .map(|i| if active[i] { 1.0 + 0.3 * (i as f64 * 0.7).sin() } else { 0.0 })
+            .collect();
+        let level = CoarseLevel::build(&list, &positions, &active, &diagonal, shift, 0.04, 2)
+            .expect("a coarse level");
+        for start in [0.0, 0.01] {
+            let mut general = vec![start; n];
+            let mut fused = vec![start; n];
+            for i in (0..n).filter(|&i| !active[i]) {
+                (general[i], fused[i]) = (0.0, 0.0);
+            }
+            let g = preconditioned_conjugate_gradient(
+                &apply,
+                |r, z| level.precondition(&inverse, r, z),
+                &b,
+                &mut general,
+                1e-10,
+                5000,
+            );
+            let f =
+                two_level_conjugate_gradient(&apply, &inverse, &level, &b, &mut fused, 1e-10, 5000);
+            assert!(g.converged && f.converged, "{g:?} {f:?}");
+            assert!(f.iterations.abs_diff(g.iterations) <= 1, "{g:?} {f:?}");
+            assert_eq!(f.coarse_unknowns, level.len());
+            let scale = general.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, c) in general.iter().zip(&fused) {
+                assert!((a - c).abs() < 1e-8 * scale, "{a} vs {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_fused_two_level_solve_does_not_depend_on_the_thread_count() {
+        let (positions, list, active, diagonal) = column();
+        let n = positions.len();
+        let (apply, inverse) = operator(&list, &active, &diagonal, 1e-6);
+        let b: Vec<f64> = (0..n).map(|i| if active[i] { (i as f64).cos() } else { 0.0 }).collect();
+        let level = CoarseLevel::build(&list, &positions, &active, &diagonal, 1e-6, 0.04, 2)
+            .expect("a coarse level");
+        let solve = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let mut x = vec![0.0; n];
+            let report = pool.install(|| {
+                two_level_conjugate_gradient(&apply, &inverse, &level, &b, &mut x, 1e-10, 5000)
+            });
+            (report.iterations, x.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+        };
+        assert_eq!(solve(1), solve(2));
     }
 
     #[test]

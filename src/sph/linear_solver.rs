@@ -249,6 +249,131 @@ fn solve<T: Unknown>(
     }
 }
 
+/// The coarse level of an additive two-level preconditioner `M^-1 = D^-1 + P A_c^-1 P^T`
+/// whose prolongation `P` is piecewise constant: each unknown belongs to one aggregate or to
+/// none ([`NO_AGGREGATE`]).
+pub trait CoarseSpace: Sync {
+    /// The aggregate of every unknown.
+    fn aggregates(&self) -> &[u32];
+    /// Number of aggregates.
+    fn aggregate_count(&self) -> usize;
+    /// `coarse = P^T r`: the sum of `r` over the members of each aggregate.
+    fn restrict(&self, r: &[f64], coarse: &mut [f64]);
+    /// `coarse = A_c^-1 coarse`.
+    fn solve_in_place(&self, coarse: &mut [f64]);
+}
+
+/// The aggregate of an unknown that belongs to none.
+pub const NO_AGGREGATE: u32 = u32::MAX;
+
+/// Solves `A x = b` from the initial guess in `x`, preconditioned by Jacobi plus a coarse
+/// correction, `z = D^-1 r + P A_c^-1 P^T r` (`inverse_diagonal` 0 freezes an unknown, as
+/// with [`conjugate_gradient`]).
+///
+/// The same iteration as [`preconditioned_conjugate_gradient`] with that preconditioner,
+/// arranged so that an iteration makes as many passes over the unknowns as Jacobi's: `z` is
+/// never stored. With `c = A_c^-1 P^T r`, `r . z = sum_i r_i^2 / d_i + c . P^T r`, so the
+/// update pass sums the first term, the coarse vectors give the second, and the direction
+/// pass forms `z_i = r_i / d_i + c_a(i)` as it writes `p = z + beta p`. On a scene of a
+/// thousand particles each parallel pass costs about as much as the work it does, so the
+/// general path's three extra passes (restrict, prolong, `r . z`) used to eat what the coarse
+/// level saved in iterations (docs/BENCHMARKS.md, "Two-level pressure preconditioner").
+pub fn two_level_conjugate_gradient(
+    row: impl Fn(usize, &[f64]) -> f64 + Sync,
+    inverse_diagonal: &[f64],
+    coarse: &impl CoarseSpace,
+    b: &[f64],
+    x: &mut [f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveReport {
+    let n = b.len();
+    let norm_b = dot(b, b).sqrt();
+    if norm_b == 0.0 || n == 0 {
+        x.par_iter_mut().for_each(|v| *v = 0.0);
+        return SolveReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+            coarse_unknowns: coarse.aggregate_count(),
+        };
+    }
+    let aggregates = coarse.aggregates();
+    let mut product = vec![0.0; n];
+    apply_dot(&row, x, &mut product);
+    let mut residual: Vec<f64> = b.par_iter().zip(&product).map(|(&bi, &ai)| bi - ai).collect();
+    let mut correction = vec![0.0; coarse.aggregate_count()];
+    // `c = A_c^-1 P^T r`, and `c . P^T r`.
+    let coarse_solve = |residual: &[f64], correction: &mut [f64]| {
+        coarse.restrict(residual, correction);
+        let restricted = correction.to_vec();
+        coarse.solve_in_place(correction);
+        correction.iter().zip(&restricted).map(|(c, r)| c * r).sum::<f64>()
+    };
+    let mut rz = coarse_solve(&residual, &mut correction)
+        + sum_over(n, |i| residual[i] * residual[i] * inverse_diagonal[i]);
+    let prolonged = |i: usize, correction: &[f64]| match aggregates[i] {
+        NO_AGGREGATE => 0.0,
+        a => correction[a as usize],
+    };
+    let mut direction: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map(|i| inverse_diagonal[i] * residual[i] + prolonged(i, &correction))
+        .collect();
+    let mut norm_r = dot(&residual, &residual).sqrt();
+    let mut iterations = 0;
+    while norm_r > tolerance * norm_b && iterations < max_iterations {
+        let curvature = apply_dot(&row, &direction, &mut product);
+        if curvature.is_nan() || curvature <= 0.0 {
+            break;
+        }
+        let alpha = rz / curvature;
+        let partial: Vec<(f64, f64)> = x
+            .par_chunks_mut(CHUNK)
+            .zip(residual.par_chunks_mut(CHUNK))
+            .zip(direction.par_chunks(CHUNK))
+            .zip(product.par_chunks(CHUNK))
+            .enumerate()
+            .map(|(c, (((x, r), d), q))| {
+                let (mut rz, mut rr) = (0.0, 0.0);
+                let m = &inverse_diagonal[c * CHUNK..];
+                for k in 0..x.len() {
+                    x[k] += alpha * d[k];
+                    r[k] -= alpha * q[k];
+                    rr += r[k] * r[k];
+                    rz += r[k] * r[k] * m[k];
+                }
+                (rz, rr)
+            })
+            .collect();
+        let rz_next =
+            partial.iter().map(|p| p.0).sum::<f64>() + coarse_solve(&residual, &mut correction);
+        let beta = rz_next / rz;
+        rz = rz_next;
+        let correction = &correction;
+        direction.par_chunks_mut(CHUNK).zip(residual.par_chunks(CHUNK)).enumerate().for_each(
+            |(c, (d, r))| {
+                for (k, (d, &ri)) in d.iter_mut().zip(r).enumerate() {
+                    let i = c * CHUNK + k;
+                    *d = inverse_diagonal[i] * ri + prolonged(i, correction) + beta * *d;
+                }
+            },
+        );
+        norm_r = partial.iter().map(|p| p.1).sum::<f64>().sqrt();
+        iterations += 1;
+        if !norm_r.is_finite() {
+            break;
+        }
+    }
+    let relative_residual = norm_r / norm_b;
+    SolveReport {
+        iterations,
+        relative_residual,
+        converged: relative_residual <= tolerance,
+        coarse_unknowns: coarse.aggregate_count(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

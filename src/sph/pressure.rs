@@ -39,7 +39,7 @@
 use super::boundary::{Walls, mirror_pressure};
 use super::coarse::CoarseLevel;
 use super::linear_solver::{
-    SolveReport, conjugate_gradient, preconditioned_conjugate_gradient, sum_over,
+    SolveReport, conjugate_gradient, sum_over, two_level_conjugate_gradient,
 };
 use super::neighbours::NeighbourList;
 use super::{Matrix, Vector};
@@ -200,17 +200,15 @@ pub fn solve<const D: usize>(
         )
     });
     let report = match &coarse {
-        Some(level) => SolveReport {
-            coarse_unknowns: level.len(),
-            ..preconditioned_conjugate_gradient(
-                apply,
-                |r, z| level.precondition(&inverse_diagonal, r, z),
-                &rhs,
-                pressure,
-                tolerance,
-                max_iterations,
-            )
-        },
+        Some(level) => two_level_conjugate_gradient(
+            apply,
+            &inverse_diagonal,
+            level,
+            &rhs,
+            pressure,
+            tolerance,
+            max_iterations,
+        ),
         None => {
             conjugate_gradient(apply, &inverse_diagonal, &rhs, pressure, tolerance, max_iterations)
         }
