@@ -554,12 +554,9 @@ impl Run<LboxApparatus> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_half_width_3d_lbox_solves_its_pressure_on_two_levels() {
-        // The co-simulation spacing's half width has about 1,300 particles: with the
-        // engine's aggregates (4 r0, at least 100) it would stay on Jacobi.
-        let config = LboxConfig { spacing: 0.0167, ..LboxConfig::default() };
-        let (_, mut engine) = LboxApparatus::build_on(config, Some(true)).unwrap();
+    /// The coarse unknowns of each pressure solve over the first 0.05 s.
+    fn coarse_unknowns(config: LboxConfig, half_width: Option<bool>) -> Vec<usize> {
+        let (_, mut engine) = LboxApparatus::build_on(config, half_width).unwrap();
         let mut coarse = Vec::new();
         engine
             .advance_while(0.05, |info| {
@@ -568,6 +565,15 @@ mod tests {
             })
             .unwrap();
         assert!(!coarse.is_empty());
+        coarse
+    }
+
+    #[test]
+    fn the_half_width_3d_lbox_solves_its_pressure_on_two_levels() {
+        // The co-simulation spacing's half width has about 1,300 particles: with the
+        // engine's aggregates (4 r0, at least 100) it would stay on Jacobi.
+        let config = LboxConfig { spacing: 0.0167, ..LboxConfig::default() };
+        let coarse = coarse_unknowns(config, Some(true));
         assert!(coarse.iter().all(|&m| m >= COARSE_MIN_AGGREGATES_3D), "{coarse:?}");
         // 2D keeps the engine's defaults: the slice of the same box has too few aggregates.
         let config = LboxConfig {
@@ -575,14 +581,7 @@ mod tests {
             dimension: crate::apparatus::Dimension::Two,
             ..LboxConfig::default()
         };
-        let (_, mut engine) = LboxApparatus::build_on(config, None).unwrap();
-        let mut coarse = Vec::new();
-        engine
-            .advance_while(0.05, |info| {
-                coarse.push(info.pressure.coarse_unknowns);
-                true
-            })
-            .unwrap();
+        let coarse = coarse_unknowns(config, None);
         assert!(coarse.iter().all(|&m| m == 0), "{coarse:?}");
     }
 }

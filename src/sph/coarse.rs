@@ -313,30 +313,17 @@ mod tests {
         let (positions, list, active, diagonal) = column();
         let n = positions.len();
         let shift = 1e-6;
-        let apply = |i: usize, p: &[f64]| {
-            if active[i] {
-                shift * diagonal[i] * p[i]
-                    + list
-                        .fluid_pairs(i)
-                        .map(|k| f64::from(list.laplacian[k]) * (p[i] - p[list.index[k] as usize]))
-                        .sum::<f64>()
-            } else {
-                0.0
-            }
-        };
+        let (apply, inverse) = operator(&list, &active, &diagonal, shift);
         // A hydrostatic-like source: the smooth field Jacobi is slowest on.
         let b: Vec<f64> = (0..n).map(|i| if active[i] { 1.0 } else { 0.0 }).collect();
-        let inverse: Vec<f64> = (0..n)
-            .map(|i| if active[i] { 1.0 / ((1.0 + shift) * diagonal[i]) } else { 0.0 })
-            .collect();
         let mut jacobi = vec![0.0; n];
-        let plain = conjugate_gradient(apply, &inverse, &b, &mut jacobi, 1e-10, 5000);
+        let plain = conjugate_gradient(&apply, &inverse, &b, &mut jacobi, 1e-10, 5000);
         let level = CoarseLevel::build(&list, &positions, &active, &diagonal, shift, 0.04, 2)
             .expect("a coarse level");
         assert_eq!(level.len(), 6 * 12);
         let mut two_level = vec![0.0; n];
         let coarse = preconditioned_conjugate_gradient(
-            apply,
+            &apply,
             |r, z| level.precondition(&inverse, r, z),
             &b,
             &mut two_level,

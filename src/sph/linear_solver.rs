@@ -70,6 +70,25 @@ pub struct SolveReport {
     pub coarse_unknowns: usize,
 }
 
+impl SolveReport {
+    /// The report of a solve that stopped after `iterations` at residual norm `norm_r`.
+    fn finished(
+        iterations: usize,
+        norm_r: f64,
+        norm_b: f64,
+        tolerance: f64,
+        coarse_unknowns: usize,
+    ) -> Self {
+        let relative_residual = norm_r / norm_b;
+        SolveReport {
+            iterations,
+            relative_residual,
+            converged: relative_residual <= tolerance,
+            coarse_unknowns,
+        }
+    }
+}
+
 const CHUNK: usize = 2048;
 
 /// Deterministic parallel sum of `f(i)` over `0..n`.
@@ -159,12 +178,7 @@ fn solve<T: Unknown>(
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 || n == 0 {
         x.par_iter_mut().for_each(|v| *v = T::zero());
-        return SolveReport {
-            iterations: 0,
-            relative_residual: 0.0,
-            converged: true,
-            coarse_unknowns: 0,
-        };
+        return SolveReport::finished(0, 0.0, 1.0, tolerance, 0);
     }
     let mut product = vec![T::zero(); n];
     apply_dot(&row, x, &mut product);
@@ -240,13 +254,7 @@ fn solve<T: Unknown>(
             break;
         }
     }
-    let relative_residual = norm_r / norm_b;
-    SolveReport {
-        iterations,
-        relative_residual,
-        converged: relative_residual <= tolerance,
-        coarse_unknowns: 0,
-    }
+    SolveReport::finished(iterations, norm_r, norm_b, tolerance, 0)
 }
 
 /// The coarse level of an additive two-level preconditioner `M^-1 = D^-1 + P A_c^-1 P^T`
@@ -291,12 +299,7 @@ pub fn two_level_conjugate_gradient(
     let norm_b = dot(b, b).sqrt();
     if norm_b == 0.0 || n == 0 {
         x.par_iter_mut().for_each(|v| *v = 0.0);
-        return SolveReport {
-            iterations: 0,
-            relative_residual: 0.0,
-            converged: true,
-            coarse_unknowns: coarse.aggregate_count(),
-        };
+        return SolveReport::finished(0, 0.0, 1.0, tolerance, coarse.aggregate_count());
     }
     let aggregates = coarse.aggregates();
     let mut product = vec![0.0; n];
@@ -365,13 +368,7 @@ pub fn two_level_conjugate_gradient(
             break;
         }
     }
-    let relative_residual = norm_r / norm_b;
-    SolveReport {
-        iterations,
-        relative_residual,
-        converged: relative_residual <= tolerance,
-        coarse_unknowns: coarse.aggregate_count(),
-    }
+    SolveReport::finished(iterations, norm_r, norm_b, tolerance, coarse.aggregate_count())
 }
 
 #[cfg(test)]
