@@ -86,16 +86,17 @@ fn samples(engine: &Engine) -> Vec<FluidSample> {
     engine.positions_3d().into_iter().map(|position| FluidSample { position, volume }).collect()
 }
 
-/// Width of the pressure solve's coarse aggregates in a 3D L-box, in particle spacings, and
-/// the fewest aggregates for which the coarse level is built. The engine's defaults (4 r0,
-/// 100) leave the half-width L-box on Jacobi, whose iterations grow with the 36 particles of
-/// the filled hopper. Since the two-level solve makes no more passes an iteration than
-/// Jacobi (`linear_solver::two_level_conjugate_gradient`), aggregates of 3 r0 halve the
-/// pressure iterations of the 16.7 mm and 12.5 mm half-width runs (43 -> 23 and 58 -> 23 a
-/// step) and pay from 16 aggregates on (docs/BENCHMARKS.md, "Two-level pressure
-/// preconditioner"). 2D keeps the engine's defaults (not measured).
-const COARSE_CELLS_3D: f64 = 3.0;
-const COARSE_MIN_AGGREGATES_3D: usize = 16;
+/// Width of the pressure solve's coarse aggregates in an L-box, in particle spacings, and the
+/// fewest aggregates for which the coarse level is built. The engine's defaults (4 r0, 100)
+/// leave the half-width 3D L-box and the 2D slice on Jacobi, whose iterations grow with the
+/// depth of the filled hopper. Since the two-level solve makes no more passes an iteration
+/// than Jacobi (`linear_solver::two_level_conjugate_gradient`), aggregates of 3 r0 cut the
+/// pressure iterations a step from 43 to 23 (3D, 16.7 mm), 58 to 23 (3D, 12.5 mm), 47 to 18
+/// (2D, 12.5 mm) and 70 to 19 (2D, 8.33 mm), with t200 and t400 to 6-9 digits
+/// (docs/BENCHMARKS.md, "The fused two-level iteration"). Below 16 aggregates (the coarsest
+/// spacings) Jacobi alone is cheaper than the level's set-up.
+const COARSE_CELLS: f64 = 3.0;
+const COARSE_MIN_AGGREGATES: usize = 16;
 
 /// Solver parameters of an L-box run. Concrete that leaves the box over the top of a wall
 /// (a fast surge runs up the 150 mm end wall and can splash over it, as in the lab) is lost
@@ -113,20 +114,9 @@ fn params<const D: usize>(config: &LboxConfig) -> Params<D> {
         }),
         cfl: config.step.cfl,
         max_dt: config.step.max_dt,
-        ..three_dimensional_coarse_level(Params::default())
-    }
-}
-
-/// The L-box's coarse level ([`COARSE_CELLS_3D`]) in 3D; 2D unchanged.
-fn three_dimensional_coarse_level<const D: usize>(engine: Params<D>) -> Params<D> {
-    if D == 3 {
-        Params {
-            pressure_coarse_cells: COARSE_CELLS_3D,
-            pressure_coarse_min_aggregates: COARSE_MIN_AGGREGATES_3D,
-            ..engine
-        }
-    } else {
-        engine
+        pressure_coarse_cells: COARSE_CELLS,
+        pressure_coarse_min_aggregates: COARSE_MIN_AGGREGATES,
+        ..Params::default()
     }
 }
 
@@ -569,19 +559,23 @@ mod tests {
     }
 
     #[test]
-    fn the_half_width_3d_lbox_solves_its_pressure_on_two_levels() {
+    fn the_lbox_solves_its_pressure_on_two_levels_where_it_has_the_aggregates() {
         // The co-simulation spacing's half width has about 1,300 particles: with the
         // engine's aggregates (4 r0, at least 100) it would stay on Jacobi.
         let config = LboxConfig { spacing: 0.0167, ..LboxConfig::default() };
         let coarse = coarse_unknowns(config, Some(true));
-        assert!(coarse.iter().all(|&m| m >= COARSE_MIN_AGGREGATES_3D), "{coarse:?}");
-        // 2D keeps the engine's defaults: the slice of the same box has too few aggregates.
-        let config = LboxConfig {
-            spacing: 0.0167,
+        assert!(coarse.iter().all(|&m| m >= COARSE_MIN_AGGREGATES), "{coarse:?}");
+        let slice = |spacing| LboxConfig {
+            spacing,
             dimension: crate::apparatus::Dimension::Two,
             ..LboxConfig::default()
         };
-        let coarse = coarse_unknowns(config, None);
-        assert!(coarse.iter().all(|&m| m == 0), "{coarse:?}");
+        let coarse = coarse_unknowns(slice(0.0125), None);
+        assert!(coarse.iter().all(|&m| m >= COARSE_MIN_AGGREGATES), "{coarse:?}");
+        // The 2D slice at 25 mm sits at the threshold: the level is built while there are
+        // enough aggregates, and Jacobi runs alone once the surface has taken some away.
+        let coarse = coarse_unknowns(slice(0.025), None);
+        assert!(coarse.contains(&0), "{coarse:?}");
+        assert!(coarse.iter().all(|&m| m == 0 || m >= COARSE_MIN_AGGREGATES), "{coarse:?}");
     }
 }
