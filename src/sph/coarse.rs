@@ -213,27 +213,9 @@ impl CoarseLevel {
 
     /// `z = D^-1 r + P A_c^-1 P^T r` (`inverse_diagonal` 0 on Dirichlet rows).
     pub fn precondition(&self, inverse_diagonal: &[f64], r: &[f64], z: &mut [f64]) {
-        let m = self.len();
-        let mut coarse: Vec<f64> = (0..m)
-            .into_par_iter()
-            .map(|c| {
-                self.members[self.member_start[c]..self.member_start[c + 1]]
-                    .iter()
-                    .map(|&i| r[i as usize])
-                    .sum()
-            })
-            .collect();
-        let llt = faer::sparse::linalg::cholesky::LltRef::<'_, usize, f64>::new(
-            &self.symbolic,
-            &self.factor,
-        );
-        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut coarse, m, 1),
-            Par::Seq,
-            MemStack::new(&mut scratch),
-        );
+        let mut coarse = vec![0.0; self.len()];
+        self.restrict(r, &mut coarse);
+        self.solve_in_place(&mut coarse);
         z.par_iter_mut().enumerate().for_each(|(i, zi)| {
             let a = self.aggregate[i];
             *zi = if a == NONE { 0.0 } else { inverse_diagonal[i] * r[i] + coarse[a as usize] };

@@ -306,14 +306,15 @@ pub fn two_level_conjugate_gradient(
     apply_dot(&row, x, &mut product);
     let mut residual: Vec<f64> = b.par_iter().zip(&product).map(|(&bi, &ai)| bi - ai).collect();
     let mut correction = vec![0.0; coarse.aggregate_count()];
-    // `c = A_c^-1 P^T r`, and `c . P^T r`.
-    let coarse_solve = |residual: &[f64], correction: &mut [f64]| {
-        coarse.restrict(residual, correction);
-        let restricted = correction.to_vec();
+    let mut restricted = vec![0.0; coarse.aggregate_count()];
+    // `c = A_c^-1 P^T r` into `correction`, and `c . P^T r`.
+    let coarse_solve = |residual: &[f64], restricted: &mut [f64], correction: &mut [f64]| {
+        coarse.restrict(residual, restricted);
+        correction.copy_from_slice(restricted);
         coarse.solve_in_place(correction);
-        correction.iter().zip(&restricted).map(|(c, r)| c * r).sum::<f64>()
+        correction.iter().zip(&*restricted).map(|(c, r)| c * r).sum::<f64>()
     };
-    let mut rz = coarse_solve(&residual, &mut correction)
+    let mut rz = coarse_solve(&residual, &mut restricted, &mut correction)
         + sum_over(n, |i| residual[i] * residual[i] * inverse_diagonal[i]);
     let prolonged = |i: usize, correction: &[f64]| match aggregates[i] {
         NO_AGGREGATE => 0.0,
@@ -349,8 +350,8 @@ pub fn two_level_conjugate_gradient(
                 (rz, rr)
             })
             .collect();
-        let rz_next =
-            partial.iter().map(|p| p.0).sum::<f64>() + coarse_solve(&residual, &mut correction);
+        let rz_next = partial.iter().map(|p| p.0).sum::<f64>()
+            + coarse_solve(&residual, &mut restricted, &mut correction);
         let beta = rz_next / rz;
         rz = rz_next;
         let correction = &correction;
