@@ -19,12 +19,29 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn temp(name: &str, content: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("scc-fracture-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, content).unwrap();
-    path
+/// A folder of input and output files for one test, removed when the test ends (pass or
+/// fail), so the suite leaves nothing in the temporary directory.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Self {
+        let dir =
+            std::env::temp_dir().join(format!("scc-fracture-cli-{}-{test}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn file(&self, name: &str, content: &str) -> PathBuf {
+        let path = self.0.join(name);
+        std::fs::write(&path, content).unwrap();
+        path
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 #[test]
@@ -54,8 +71,9 @@ fn sbe_reproduces_table_6_4_as_json() {
 
 #[test]
 fn wof_table_and_statistics() {
-    let a = temp("a.csv", "deflection_mm,load_kn\n0,0\n0.1,1\n1,0\n");
-    let b = temp("b.csv", "deflection_mm,load_kn\n0,0\n0.1,1.2\n1,0\n");
+    let scratch = Scratch::new("wof_table_and_statistics");
+    let a = scratch.file("a.csv", "deflection_mm,load_kn\n0,0\n0.1,1\n1,0\n");
+    let b = scratch.file("b.csv", "deflection_mm,load_kn\n0,0\n0.1,1.2\n1,0\n");
     let o = scc(&[
         "fracture",
         "wof",
@@ -74,6 +92,7 @@ fn wof_table_and_statistics() {
 
 #[test]
 fn hinge_then_fit_round_trip_with_plots() {
+    let scratch = Scratch::new("hinge_then_fit_round_trip_with_plots");
     let o = scc(&[
         "--json",
         "fracture",
@@ -105,7 +124,7 @@ fn hinge_then_fit_round_trip_with_plots() {
             r["load"].as_f64().unwrap() / 1e3
         );
     }
-    let curve = temp("curve.csv", &csv);
+    let curve = scratch.file("curve.csv", &csv);
     let plot = curve.with_file_name("fit.svg");
     let softening = curve.with_file_name("softening.svg");
     let o = scc(&[
@@ -147,6 +166,7 @@ fn scale_and_lch() {
 
 #[test]
 fn bad_input_exits_with_a_message() {
+    let scratch = Scratch::new("bad_input_exits_with_a_message");
     let o = scc(&["fracture", "lch", "--e-modulus=-32GPa", "--g-f", "90.4", "--f-t", "2.38MPa"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("E must be positive"), "{}", stderr(&o));
@@ -190,15 +210,16 @@ fn bad_input_exits_with_a_message() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("sorted"), "{}", stderr(&o));
-    let short = temp("short.csv", "deflection_mm,load_kn\n0,0\n1,0.5\n");
+    let short = scratch.file("short.csv", "deflection_mm,load_kn\n0,0\n1,0.5\n");
     let o = scc(&["fracture", "wof", "--csv", short.to_str().unwrap(), "--notch", "10mm"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("at least 3"), "{}", stderr(&o));
-    let nan = temp("nan.csv", "cmod_mm,load_kn\n0,0\n0.01,NaN\n0.02,1\n0.03,1\n0.04,1\n0.05,1\n");
+    let nan =
+        scratch.file("nan.csv", "cmod_mm,load_kn\n0,0\n0.01,NaN\n0.02,1\n0.03,1\n0.04,1\n0.05,1\n");
     let o = scc(&["fracture", "fit", "--csv", nan.to_str().unwrap(), "--notch", "10mm"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("load[1] must be a finite number"), "{}", stderr(&o));
-    let cols = temp("cols.csv", "x,y\n0,0\n");
+    let cols = scratch.file("cols.csv", "x,y\n0,0\n");
     let o = scc(&["fracture", "fit", "--csv", cols.to_str().unwrap(), "--notch", "10mm"]);
     assert!(stderr(&o).contains("no column cmod_mm or cmod_m"), "{}", stderr(&o));
 }

@@ -6,9 +6,11 @@ arrives on each worker as a file in its local directory (``distributed``'s ``Upl
 plugin, which the scheduler also gives to workers that join or restart later); it is
 extracted once per worker process.
 """
+import atexit
 import ctypes
 import os
 import pathlib
+import shutil
 import socket
 import tempfile
 import time
@@ -28,6 +30,9 @@ def extracted(archive):
     if archive not in _EXTRACTED:
         md = read_model_description(archive)
         folder = extract(archive, unzipdir=tempfile.mkdtemp(prefix="scc-sweep-fmu-"))
+        # The extracted shared library (about 10 MB) is this process's to remove: without
+        # this every worker process of every sweep left one folder in the temporary directory.
+        atexit.register(shutil.rmtree, folder, ignore_errors=True)
         _EXTRACTED[archive] = (folder, md)
     return _EXTRACTED[archive]
 

@@ -67,19 +67,57 @@ impl Mirror {
 /// orthogonal, so their reflections commute and a particle near both has three images: one
 /// in each plane and one in both (the corner's). An image is named by a bit mask, bit `b` set
 /// for a reflection in plane `b`; 0 is the particle itself.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mirrors {
     planes: [Option<Mirror>; 2],
+    /// Per image and axis: the coordinate of the plane the axis is reflected in, if any.
+    reflected: [[Option<f64>; MAX_AXES]; 4],
+    /// Per image and axis: -1 where the image reverses the component, else 1.
+    sign: [[f64; MAX_AXES]; 4],
+}
+
+/// Axes a mirror plane may be normal to (the engine runs in 2D and 3D).
+const MAX_AXES: usize = 3;
+
+impl Default for Mirrors {
+    fn default() -> Self {
+        Mirrors { planes: [None; 2], reflected: [[None; MAX_AXES]; 4], sign: [[1.0; MAX_AXES]; 4] }
+    }
 }
 
 impl Mirrors {
     /// One plane.
     pub fn one(mirror: Mirror) -> Self {
-        Mirrors { planes: [Some(mirror), None] }
+        let mut mirrors = Mirrors::default();
+        mirrors.planes[0] = Some(mirror);
+        mirrors.tabulate();
+        mirrors
+    }
+
+    /// The per-image tables of [`Mirrors::reflect`] and [`Mirrors::reflect_vector`]. An
+    /// image reflects each axis at most once: the planes lie on different axes.
+    fn tabulate(&mut self) {
+        for image in 0..4u8 {
+            for (b, plane) in self.planes.iter().enumerate() {
+                if let Some(m) = plane
+                    && image & (1 << b) != 0
+                    && m.axis < MAX_AXES
+                {
+                    self.reflected[image as usize][m.axis] = Some(m.plane);
+                    self.sign[image as usize][m.axis] = -1.0;
+                }
+            }
+        }
     }
 
     /// Adds a plane; refused for a third plane or a second one on the same axis.
     pub fn add(&mut self, mirror: Mirror) -> Result<()> {
+        if mirror.axis >= MAX_AXES {
+            return Err(Error::InvalidArgument(format!(
+                "a mirror plane on axis {} (at most {MAX_AXES} axes)",
+                mirror.axis
+            )));
+        }
         if self.planes().any(|m| m.axis == mirror.axis) {
             return Err(Error::InvalidArgument(format!(
                 "axis {} already has a mirror plane",
@@ -89,6 +127,7 @@ impl Mirrors {
         match self.planes.iter_mut().find(|p| p.is_none()) {
             Some(slot) => {
                 *slot = Some(mirror);
+                self.tabulate();
                 Ok(())
             }
             None => Err(Error::InvalidArgument("at most two mirror planes".into())),
@@ -121,16 +160,28 @@ impl Mirrors {
         self.of_image(image).map(|m| m.axis)
     }
 
-    /// Image `image` of the point `x`.
+    /// Image `image` of the point `x`: `2 plane - x` on each reflected axis, as
+    /// [`Mirror::reflect`] gives it.
+    ///
+    /// From the per-image table with constant component indices: reflecting through
+    /// [`Mirror::reflect`] wrote one component of a vector on the stack and read the vector
+    /// back whole, a store-forwarding stall on every image pair (a sixth of the viscous CG
+    /// product of the half-width L-box). The same arithmetic, so the same bits.
     #[inline]
     pub fn reflect<const D: usize>(&self, image: u8, x: &Vector<D>) -> Vector<D> {
-        self.of_image(image).fold(*x, |y, m| m.reflect(&y))
+        let reflected = &self.reflected[image as usize];
+        Vector::<D>::from_fn(|d, _| match reflected[d] {
+            Some(plane) => 2.0 * plane - x[d],
+            None => x[d],
+        })
     }
 
-    /// Image `image` of the vector `v` (velocity): the flipped axes' components reversed.
+    /// Image `image` of the vector `v` (velocity): the flipped axes' components reversed
+    /// (a product with +-1, exact).
     #[inline]
     pub fn reflect_vector<const D: usize>(&self, image: u8, v: &Vector<D>) -> Vector<D> {
-        self.of_image(image).fold(*v, |w, m| m.reflect_vector(&w))
+        let sign = &self.sign[image as usize];
+        Vector::<D>::from_fn(|d, _| v[d] * sign[d])
     }
 
     /// The images of a particle at `x` that can lie within `support` of it: those whose
@@ -454,6 +505,11 @@ pub struct NeighbourList<const D: usize> {
     pub end: Vec<usize>,
     /// Its wall pairs begin at `wall_start[i]` (fluid pairs come first).
     pub wall_start: Vec<usize>,
+    /// Its fluid pairs with a mirror image begin at `image_start[i]`: the search lists the
+    /// direct neighbours first, then the images, so the loops that see an image reflected
+    /// run over the direct pairs without a per-pair test ([`NeighbourList::direct_pairs`],
+    /// [`NeighbourList::image_pairs`]) in the same order as over `fluid_pairs`.
+    pub image_start: Vec<usize>,
     /// Neighbour index `j` (global particle index).
     pub index: Vec<u32>,
     /// `r_ij = x_i - x_j` (minimum image).
@@ -485,8 +541,8 @@ pub struct NeighbourList<const D: usize> {
 /// What one parallel task of the search keeps between rebuilds.
 #[derive(Debug, Clone, Default)]
 struct Chunk<const D: usize> {
-    /// Per particle: (fluid pairs, all pairs).
-    count: Vec<(usize, usize)>,
+    /// Per particle: (direct fluid pairs, fluid pairs, all pairs).
+    count: Vec<(usize, usize, usize)>,
     /// One per grid: the candidates of the cell the previous particle was in.
     candidates: Vec<Candidates<D>>,
     /// One per mirror image (bit masks 1-3) of the fluid grid: the candidates of the cell
@@ -690,6 +746,7 @@ impl<const D: usize> NeighbourList<D> {
                         let xi = positions[i];
                         let before = region.used;
                         let mut fluid_pairs = 0;
+                        let mut direct_pairs = 0;
                         for (g, grid) in grids.iter().enumerate() {
                             if periodic {
                                 grid.for_each_candidate(&xi, |j| {
@@ -715,6 +772,7 @@ impl<const D: usize> NeighbourList<D> {
                                 }
                             }
                             if g == 0 {
+                                direct_pairs = region.used - before;
                                 let mirrors = &periodicity.mirrors;
                                 for image in mirrors.images_near(&xi, support) {
                                     // The images of the fluid near the planes: the originals
@@ -757,7 +815,7 @@ impl<const D: usize> NeighbourList<D> {
                                 fluid_pairs = region.used - before;
                             }
                         }
-                        chunk.count.push((fluid_pairs, region.used - before));
+                        chunk.count.push((direct_pairs, fluid_pairs, region.used - before));
                     }
                     chunk.found = region.used;
                 },
@@ -773,12 +831,14 @@ impl<const D: usize> NeighbourList<D> {
         self.smoothing = Some(*kernel);
         self.start.clear();
         self.wall_start.clear();
+        self.image_start.clear();
         self.end.clear();
         let mut base = 0;
         for chunk in &mut self.scratch {
             let mut at = base;
-            for &(fluid_pairs, all_pairs) in &chunk.count {
+            for &(direct_pairs, fluid_pairs, all_pairs) in &chunk.count {
                 self.start.push(at);
+                self.image_start.push(at + direct_pairs);
                 self.wall_start.push(at + fluid_pairs);
                 at += all_pairs;
                 self.end.push(at);
@@ -813,6 +873,20 @@ impl<const D: usize> NeighbourList<D> {
         self.start[i]..self.wall_start[i]
     }
 
+    /// The fluid pairs of particle `i` whose neighbour is a particle itself, not an image:
+    /// the first part of [`NeighbourList::fluid_pairs`].
+    #[inline]
+    pub fn direct_pairs(&self, i: usize) -> std::ops::Range<usize> {
+        self.start[i]..self.image_start[i]
+    }
+
+    /// The fluid pairs of particle `i` whose neighbour is a mirror image: the rest of
+    /// [`NeighbourList::fluid_pairs`].
+    #[inline]
+    pub fn image_pairs(&self, i: usize) -> std::ops::Range<usize> {
+        self.image_start[i]..self.wall_start[i]
+    }
+
     /// Wall-pair range of particle `i`.
     #[inline]
     pub fn wall_pairs(&self, i: usize) -> std::ops::Range<usize> {
@@ -822,7 +896,7 @@ impl<const D: usize> NeighbourList<D> {
     /// Bytes held by the list.
     pub fn memory_bytes(&self) -> usize {
         let pairs = self.index.len();
-        pairs * (4 + 8 * D + 4 * 2 + 1) + 24 * self.start.len()
+        pairs * (4 + 8 * D + 4 * 2 + 1) + 32 * self.start.len()
     }
 
     /// The velocity that fluid pair `k` presents, given its particle's velocity `v`: `v`
@@ -1055,6 +1129,31 @@ mod tests {
     }
 
     #[test]
+    fn the_tabulated_reflections_are_the_planes_applied_one_after_the_other() {
+        // `Mirrors::reflect` and `reflect_vector` read per-image tables; they must give the
+        // bits of `Mirror::reflect` applied plane by plane, for every image.
+        let first = Mirror { axis: 2, plane: 0.3 };
+        let second = Mirror { axis: 0, plane: -1.7 };
+        let mut mirrors = Mirrors::one(first);
+        mirrors.add(second).unwrap();
+        assert!(mirrors.add(Mirror { axis: 1, plane: 0.0 }).is_err(), "at most two planes");
+        assert!(Mirrors::default().add(Mirror { axis: 3, plane: 0.0 }).is_err());
+        let x = Vector::<3>::new(0.123456789, -2.5e-3, 0.299999);
+        for image in 0..4u8 {
+            let mut y = x;
+            let mut w = x;
+            for (b, m) in [first, second].iter().enumerate() {
+                if image & (1 << b) != 0 {
+                    y = m.reflect(&y);
+                    w = m.reflect_vector(&w);
+                }
+            }
+            assert_eq!(mirrors.reflect(image, &x).map(f64::to_bits), y.map(f64::to_bits));
+            assert_eq!(mirrors.reflect_vector(image, &x).map(f64::to_bits), w.map(f64::to_bits));
+        }
+    }
+
+    #[test]
     fn mirror_images_are_the_neighbours_of_the_reflected_cloud() {
         // Particles below the plane y = 2 (a half domain), then also left of x = 2.5 (a
         // quarter domain with a corner): the list must hold exactly the brute-force neighbours
@@ -1087,6 +1186,13 @@ mod tests {
                     assert!((list.offset[k] - (positions[i] - xj)).norm() < 1e-12);
                     seen[list.image[k] as usize] += 1;
                 }
+                // The fluid pairs are the direct ones, then the images, with nothing between.
+                let fluid = list.fluid_pairs(i);
+                assert_eq!(list.direct_pairs(i).start, fluid.start);
+                assert_eq!(list.direct_pairs(i).end, list.image_pairs(i).start);
+                assert_eq!(list.image_pairs(i).end, fluid.end);
+                assert!(list.direct_pairs(i).all(|k| list.image[k] == 0));
+                assert!(list.image_pairs(i).all(|k| list.image[k] != 0));
             }
             assert!(seen[1] > 50, "the test must exercise images: {seen:?}");
             assert_eq!(seen[3] > 0, corner_images, "corner images: {seen:?}");

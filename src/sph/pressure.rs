@@ -112,7 +112,11 @@ pub fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>) -> 
             // flow, which is what matters for the source.
             let b = Matrix::<D>::identity();
             let mut divergence = 0.0;
-            for k in list.fluid_pairs(i) {
+            for k in list.direct_pairs(i) {
+                let vj = problem.velocity[list.index[k] as usize];
+                divergence += (vj - vi).dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
+            }
+            for k in list.image_pairs(i) {
                 let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
                 divergence += (vj - vi).dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
             }

@@ -66,20 +66,23 @@ pub fn separate_close_pairs<const D: usize>(
     spacing: f64,
 ) -> usize {
     let limit = MIN_PAIR_DISTANCE * spacing;
+    // With a margin over the rounding of `limit^2`: a pair beyond it is beyond `limit`, so
+    // the square root and the exact test run only for the few pairs that may be close.
+    let limit2 = limit * limit * (1.0 + 1e-9);
     let corrections: Vec<Option<(Vector<D>, Vector<D>)>> = (0..list.len())
         .into_par_iter()
         .map(|i| {
             let mut dx = Vector::<D>::zeros();
             let mut dv = Vector::<D>::zeros();
             let mut touched = false;
-            for k in list.fluid_pairs(i) {
-                let j = list.index[k] as usize;
-                let xj = periodicity.mirrors.reflect(list.image[k], &positions[j]);
-                let vj = list.seen_velocity(k, &velocities[j]);
+            let mut visit = |k: usize, xj: Vector<D>, vj: Vector<D>| {
                 let r = periodicity.difference(&positions[i], &xj);
+                if r.norm_squared() >= limit2 {
+                    return;
+                }
                 let distance = r.norm();
                 if distance >= limit {
-                    continue;
+                    return;
                 }
                 // Coincident particles part along their separation at the start of the step.
                 let direction = if distance > 1e-9 * spacing {
@@ -87,7 +90,7 @@ pub fn separate_close_pairs<const D: usize>(
                 } else {
                     let old = list.offset[k];
                     let norm = old.norm();
-                    if norm > 0.0 { old / norm } else { continue }
+                    if norm > 0.0 { old / norm } else { return }
                 };
                 dx += direction * (0.5 * (limit - distance));
                 let approach = (velocities[i] - vj).dot(&direction);
@@ -95,6 +98,15 @@ pub fn separate_close_pairs<const D: usize>(
                     dv -= direction * (0.5 * approach);
                 }
                 touched = true;
+            };
+            for k in list.direct_pairs(i) {
+                let j = list.index[k] as usize;
+                visit(k, positions[j], velocities[j]);
+            }
+            for k in list.image_pairs(i) {
+                let j = list.index[k] as usize;
+                let xj = periodicity.mirrors.reflect(list.image[k], &positions[j]);
+                visit(k, xj, list.seen_velocity(k, &velocities[j]));
             }
             touched.then_some((dx, dv))
         })

@@ -73,7 +73,11 @@ pub fn shear_rates<const D: usize>(
         .map(|i| {
             let vi = velocity[i];
             let mut grad = Matrix::<D>::zeros();
-            for k in list.fluid_pairs(i) {
+            for k in list.direct_pairs(i) {
+                let vj = velocity[list.index[k] as usize];
+                grad += (vj - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
+            }
+            for k in list.image_pairs(i) {
                 let vj = list.seen_velocity(k, &velocity[list.index[k] as usize]);
                 grad += (vj - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
             }
@@ -241,18 +245,18 @@ pub fn solve<const D: usize>(
     let wall_operator: Vec<Matrix<D>> = rows.iter().map(|r| r.2).collect();
     let apply = |i: usize, v: &[Vector<D>]| {
         let vi = v[i];
-        let pairs = list.fluid_pairs(i);
+        let direct = list.direct_pairs(i);
         let row = &coefficients[first_fluid[i]..first_fluid[i + 1]];
+        // The direct pairs first, without a per-pair image test (the hottest loop of the
+        // viscous stage, 12-13 passes a step), then the images in the order of the list.
+        let (direct_row, image_row) = row.split_at(direct.len());
         let mut sum = vi + wall_operator[i] * vi;
-        if list.mirrors.is_empty() {
-            for (&c, &j) in row.iter().zip(&list.index[pairs]) {
-                sum += (vi - v[j as usize]) * c;
-            }
-        } else {
-            for (&c, k) in row.iter().zip(pairs) {
-                let vj = list.seen_velocity(k, &v[list.index[k] as usize]);
-                sum += (vi - vj) * c;
-            }
+        for (&c, &j) in direct_row.iter().zip(&list.index[direct]) {
+            sum += (vi - v[j as usize]) * c;
+        }
+        for (&c, k) in image_row.iter().zip(list.image_pairs(i)) {
+            let vj = list.seen_velocity(k, &v[list.index[k] as usize]);
+            sum += (vi - vj) * c;
         }
         sum
     };

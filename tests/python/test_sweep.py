@@ -245,3 +245,15 @@ def test_a_mix_the_fit_refuses_is_a_failed_row_and_the_others_are_fitted(tmp_pat
     got = {r["mix"]: r for r in rows(tmp_path / "c" / "fits.csv")}
     assert got["stiff"]["status"] == "error" and "returned" in got["stiff"]["message"]
     assert got["fluid"]["status"] == "ok" and float(got["fluid"]["yield_stress"]) > 0
+
+
+def test_a_process_that_extracted_the_fmu_removes_it_when_it_exits():
+    # Every worker process extracts the archive once; the folder (about 10 MB) used to stay
+    # in the temporary directory after the sweep.
+    code = ("from scc_sweep import worker; import sys; "
+            f"print(worker.extracted(sys.argv[1])[0])")
+    out = subprocess.run([sys.executable, "-c", code, str(FMU2)], capture_output=True, text=True,
+                         timeout=60, env=SWEEP_ENV, cwd=ROOT, check=True)
+    folder = out.stdout.strip()
+    assert folder and "scc-sweep-fmu-" in folder
+    assert not os.path.exists(folder), f"{folder} was left behind"
