@@ -607,6 +607,8 @@ struct Candidates<const D: usize> {
     index: Vec<u32>,
     coordinates: Vec<Vec<f64>>,
     distance2: Vec<f64>,
+    /// Positions in `index` of the candidates within the support ([`Candidates::within`]).
+    hits: Vec<u32>,
 }
 
 impl<const D: usize> Candidates<D> {
@@ -629,6 +631,24 @@ impl<const D: usize> Candidates<D> {
                 c.extend(run.iter().map(|&j| positions[j as usize][d]));
             }
         });
+    }
+
+    /// Gathers into `hits[..n]`, returning `n`, the positions in `index` of the candidates
+    /// closer than `sqrt(support2)`, other than `skip`, in candidate order (after
+    /// [`Candidates::measure`]).
+    ///
+    /// Compacted without a branch: one candidate in six is a neighbour, in no pattern the
+    /// branch predictor can learn, and a test-and-push loop paid a misprediction for most
+    /// of the neighbours of a particle. Every candidate's position is written and the end
+    /// advances only past the hits.
+    fn within(&mut self, support2: f64, skip: u32) -> usize {
+        self.hits.resize(self.index.len(), 0);
+        let mut n = 0;
+        for (c, (&j, &r2)) in self.index.iter().zip(&self.distance2).enumerate() {
+            self.hits[n] = c as u32;
+            n += usize::from((r2 < support2) & (j != skip));
+        }
+        n
     }
 
     /// `|x - x_j|^2` for every candidate into `distance2`.
@@ -763,12 +783,16 @@ impl<const D: usize> NeighbourList<D> {
                                 let candidates = &mut chunk.candidates[g];
                                 candidates.gather(grid, positions, &xi);
                                 candidates.measure(&xi);
-                                for (&j, &r2) in candidates.index.iter().zip(&candidates.distance2)
-                                {
-                                    if r2 < support2 && j as usize != i {
-                                        let r = xi - positions[j as usize];
-                                        region.push(&pair, j, r, r2, 0);
-                                    }
+                                // A fluid particle is not its own neighbour; no wall
+                                // particle has a fluid index.
+                                let skip = if g == 0 { i as u32 } else { u32::MAX };
+                                let hits = candidates.within(support2, skip);
+                                let Candidates { index, distance2, hits: within, .. } =
+                                    &*candidates;
+                                for &c in &within[..hits] {
+                                    let (j, r2) = (index[c as usize], distance2[c as usize]);
+                                    let r = xi - positions[j as usize];
+                                    region.push(&pair, j, r, r2, 0);
                                 }
                             }
                             if g == 0 {
@@ -803,12 +827,9 @@ impl<const D: usize> NeighbourList<D> {
                                         candidates.gather(grid, positions, &yi);
                                         candidates.measure(&yi);
                                         let near2 = support2 * (1.0 + 1e-9);
-                                        for (&j, &r2) in
-                                            candidates.index.iter().zip(&candidates.distance2)
-                                        {
-                                            if r2 < near2 {
-                                                visit(j);
-                                            }
+                                        let hits = candidates.within(near2, u32::MAX);
+                                        for &c in &candidates.hits[..hits] {
+                                            visit(candidates.index[c as usize]);
                                         }
                                     }
                                 }
