@@ -29,12 +29,26 @@ def extracted(archive):
     archive = str(archive)
     if archive not in _EXTRACTED:
         md = read_model_description(archive)
-        folder = extract(archive, unzipdir=tempfile.mkdtemp(prefix="scc-sweep-fmu-"))
-        # The extracted shared library (about 10 MB) is this process's to remove: without
-        # this every worker process of every sweep left one folder in the temporary directory.
-        atexit.register(shutil.rmtree, folder, ignore_errors=True)
+        folder = extract(archive, unzipdir=_extraction_folder())
         _EXTRACTED[archive] = (folder, md)
     return _EXTRACTED[archive]
+
+
+def _extraction_folder():
+    """A new folder for an extracted archive (about 10 MB) that does not outlive its process.
+
+    On a Dask worker it lies in the worker's local directory, which `distributed` removes
+    when the worker closes, and purges at the next start when a worker was killed. Elsewhere
+    it is a temporary folder that this process removes when it exits. Every worker of every
+    sweep used to leave one in the temporary directory."""
+    try:
+        from distributed import get_worker
+
+        return tempfile.mkdtemp(prefix="scc-fmu-", dir=get_worker().local_directory)
+    except (ImportError, ValueError):
+        folder = tempfile.mkdtemp(prefix="scc-sweep-fmu-")
+        atexit.register(shutil.rmtree, folder, ignore_errors=True)
+        return folder
 
 
 def worker_archive(name):

@@ -257,3 +257,15 @@ def test_a_process_that_extracted_the_fmu_removes_it_when_it_exits():
     folder = out.stdout.strip()
     assert folder and "scc-sweep-fmu-" in folder
     assert not os.path.exists(folder), f"{folder} was left behind"
+
+
+def test_a_dask_worker_extracts_the_fmu_into_its_own_local_directory(client):
+    # distributed removes a worker's local directory when it closes, and purges the
+    # directories of killed workers at the next start; a folder of our own would stay.
+    from scc_sweep import worker
+
+    folders = client.gather([client.submit(worker.extracted, str(FMU2), pure=False)
+                             for _ in range(2)])
+    local = client.run(lambda dask_worker: dask_worker.local_directory)
+    for folder, _ in folders:
+        assert any(os.path.commonpath([folder, d]) == d for d in local.values()), (folder, local)
