@@ -18,19 +18,24 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-data, binary = sys.argv[1], sys.argv[2]
+data, binary = sys.argv[1], os.path.abspath(sys.argv[2])
 n = int(sys.argv[3]) if len(sys.argv) > 3 else 40
 mm = subprocess.run(['perf', 'script', '-i', data, '--show-mmap-events'], capture_output=True, text=True).stdout
 m = re.search(r'\[(0x[0-9a-f]+)\((0x[0-9a-f]+)\) @ (0x[0-9a-f]+) .*r-xp ' + re.escape(binary), mm)
+if m is None:
+    sys.exit(f"{binary} is not mapped executable in {data}: profile that binary")
 base, size, off = (int(x, 16) for x in m.groups())
 ips = subprocess.run(['perf', 'script', '-i', data, '-F', 'ip', '-G'], capture_output=True, text=True).stdout.split()
 cnt = collections.Counter(int(x, 16) for x in ips)
 total = sum(cnt.values())
 inside = {a: c for a, c in cnt.items() if base <= a < base + size}
 addrs = sorted(inside, key=lambda a: -inside[a])[:3000]
+# The executable LOAD segment (its flags, between MemSiz and Align, include E): its file
+# offset and virtual address differ by what addr2line's addresses need added.
 load = subprocess.run(['readelf', '-lW', binary], capture_output=True, text=True).stdout
-seg = [l.split() for l in load.split('\n') if l.strip().startswith('LOAD') and 'E' in l.split()[-2:-1][0]]
-delta = int(seg[0][2], 16) - int(seg[0][1], 16)
+segments = [l.split() for l in load.split('\n') if l.strip().startswith('LOAD')]
+offset, vaddr = next((s[1], s[2]) for s in segments if 'E' in s[6:-1])
+delta = int(vaddr, 16) - int(offset, 16)
 file_addrs = [hex(a - base + off + delta) for a in addrs]
 out = subprocess.run(['addr2line', '-e', binary, '-i', '-a'] + file_addrs, capture_output=True, text=True).stdout
 agg = collections.Counter(); fn = collections.Counter()

@@ -86,7 +86,8 @@ impl Default for Mirrors {
 }
 
 impl Mirrors {
-    /// One plane.
+    /// One plane, on an axis below 3 ([`Mirrors::add`] checks that; here an axis beyond
+    /// the tables is an index out of bounds).
     pub fn one(mirror: Mirror) -> Self {
         let mut mirrors = Mirrors::default();
         mirrors.planes[0] = Some(mirror);
@@ -101,7 +102,6 @@ impl Mirrors {
             for (b, plane) in self.planes.iter().enumerate() {
                 if let Some(m) = plane
                     && image & (1 << b) != 0
-                    && m.axis < MAX_AXES
                 {
                     self.reflected[image as usize][m.axis] = Some(m.plane);
                     self.sign[image as usize][m.axis] = -1.0;
