@@ -48,3 +48,40 @@ fn the_dam_break_refuses_a_bad_spacing_and_thread_count() {
         assert!(!o.stderr.is_empty());
     }
 }
+
+#[test]
+fn the_speed_samples_leave_the_run_unchanged_and_follow_the_free_fall() {
+    let args = ["sph", "dam-break", "--spacing", "50mm", "--end-time", "0.2s", "--json"];
+    let plain: serde_json::Value = serde_json::from_slice(&scc(&args).stdout).unwrap();
+    let o = scc(&[&args[..], &["--speeds", "25ms"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // Sampled after whole steps, so the run is the unsampled one to the bit.
+    assert_eq!(v["steps"], plain["steps"]);
+    assert_eq!(v["front"].as_f64(), plain["front"].as_f64());
+    assert!(plain.get("speeds").is_none());
+    let samples = v["speeds"].as_array().unwrap();
+    assert_eq!(samples.len(), 8, "one per 25 ms to 0.2 s");
+    let mut last = (0.0, 0);
+    for (k, s) in samples.iter().enumerate() {
+        let t = s["time"].as_f64().unwrap();
+        let steps = s["steps"].as_u64().unwrap();
+        // At or past its time by less than one step of at most 5 ms.
+        let nominal = 0.025 * (k + 1) as f64;
+        assert!(t >= nominal - 1e-9 && t < nominal + 5e-3, "sample {k} at {t} s");
+        assert!(t > last.0 && steps > last.1);
+        last = (t, steps);
+        let (max, p999, p99) =
+            (s["max"].as_f64().unwrap(), s["p999"].as_f64().unwrap(), s["p99"].as_f64().unwrap());
+        assert!(max >= p999 && p999 >= p99 && p99 >= 0.0, "{s}");
+        // The cube starts 5 cm above the floor: until it lands (0.1 s) every particle falls
+        // freely, at g t to the solver's tolerance.
+        if t < 0.09 {
+            for speed in [max, p99] {
+                assert!((speed / (9.81 * t) - 1.0).abs() < 0.02, "{speed} m/s at {t} s");
+            }
+        }
+    }
+    assert!(samples.last().unwrap()["time"].as_f64().unwrap() >= 0.2 - 1e-9);
+    assert!(!scc(&["sph", "dam-break", "--speeds", "0ms"]).status.success());
+}

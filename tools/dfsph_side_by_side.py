@@ -4,7 +4,8 @@ machine (issue 24; docs/BENCHMARKS.md, "Side by side with DFSPH").
 
     python3 tools/dfsph_side_by_side.py --peer PEER_DIR [--scc target/release/scc]
                                         [--spacing 25mm] [--end-time 1s] [--order ours-first|dfsph-first]
-                                        [--out docs/benchmarks/dfsph.json] [-- extra scc sph dam-break flags]
+                                        [--out docs/benchmarks/dfsph.json] [--speeds]
+                                        [-- extra scc sph dam-break flags]
 
 Runs, one after the other (never at once: OpenMP's threads and ours would share the cores):
 1. DFSPH: the peer's `run.sh` on a copy of its 25 mm scene with VTK export at 10 frames per
@@ -15,6 +16,11 @@ Runs, one after the other (never at once: OpenMP's threads and ours would share 
 Both fronts use one rule on the particles alone: the x beyond which 0.1 % of the fluid lies,
 measured from the end wall (DFSPH's box spans x = -2..2 m, so its x is shifted by 2 m).
 Prints a markdown table: wall s per simulated s, steps, the ratio, both fronts, peak memory.
+
+`--speeds` also compares the speeds that set the CFL step: DFSPH's frames every 0.05 s
+(from its exported velocities; the export's cost is in its wall time) against
+`scc ... --speeds 50ms`, as the fastest particle, its place, and the 99.9th and 99th
+percentiles of the fluid's speed (the corner jet, docs/BENCHMARKS.md).
 """
 import argparse
 import json
@@ -29,6 +35,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 FPS = 10
+SPEED_FPS = 20
 
 
 def tail_front(xs):
@@ -37,20 +44,37 @@ def tail_front(xs):
     return xs[min(len(xs) // 1000, len(xs) - 1)]
 
 
-def vtk_points(path):
-    """Points of a SPlisHSPlasH legacy binary VTK file (big-endian float32)."""
+def vtk_vectors(path, header):
+    """The 3-vectors after `header` (a regex whose group 1 is the count) in a SPlisHSPlasH
+    legacy binary VTK file (big-endian float32)."""
     with open(path, "rb") as f:
         data = f.read()
-    m = re.search(rb"POINTS (\d+) float\n", data)
+    m = re.search(header, data)
     if not m:
-        raise ValueError(f"{path}: no POINTS block")
+        raise ValueError(f"{path}: no block {header!r}")
     n = int(m.group(1))
     raw = data[m.end():m.end() + 12 * n]
     values = struct.unpack(f">{3 * n}f", raw)
     return [values[3 * i:3 * i + 3] for i in range(n)]
 
 
-def run_dfsph(peer, spacing, end_time, threads):
+def vtk_points(path):
+    return vtk_vectors(path, rb"POINTS (\d+) float\n")
+
+
+def speed_sample(points, velocities):
+    """The fastest particle (its place in our axes: x from the end wall, y across, z up), and
+    the speeds exceeded by 0.1 % and 1 % of the particles, as `scc --speeds` ranks them."""
+    order = sorted(((vx * vx + vy * vy + vz * vz) ** 0.5, i)
+                   for i, (vx, vy, vz) in enumerate(velocities))[::-1]
+    rank = lambda f: order[min(int(len(order) * f), len(order) - 1)][0]
+    x, y, z = points[order[0][1]]
+    # DFSPH's box spans x -2..2, z -0.75..0.75 across, y up.
+    return {"max": order[0][0], "fastest_at": [x + 2.0, z + 0.75, y], "p999": rank(1e-3),
+            "p99": rank(1e-2)}
+
+
+def run_dfsph(peer, spacing, end_time, threads, speeds=False):
     work = tempfile.mkdtemp(prefix="dfsph-side-")
     copy = os.path.join(work, "peer")
     shutil.copytree(peer, copy)
@@ -62,7 +86,8 @@ def run_dfsph(peer, spacing, end_time, threads):
         scene = json.load(f)
     c = scene["Configuration"]
     c["enableVTKExport"] = True
-    c["dataExportFPS"] = FPS
+    fps = SPEED_FPS if speeds else FPS
+    c["dataExportFPS"] = fps
     c["particleAttributes"] = "velocity"
     c["stopAt"] = end_time
     scene_path = os.path.join(scenes, "side_by_side.json")
@@ -75,21 +100,45 @@ def run_dfsph(peer, spacing, end_time, threads):
     summary = {k: float(v) for k, v in (kv.split("=") for kv in line.split())}
     fronts = {}
     for t in (0.3, end_time):
-        frame = os.path.join(out, "vtk", f"ParticleData_Fluid_{round(t * FPS) + 1}.vtk")
+        frame = os.path.join(out, "vtk", f"ParticleData_Fluid_{round(t * fps) + 1}.vtk")
         if os.path.exists(frame):
             fronts[t] = tail_front([p[0] + 2.0 for p in vtk_points(frame)])
+    samples = []
+    for k in range(1, round(end_time * fps) + 1) if speeds else ():
+        frame = os.path.join(out, "vtk", f"ParticleData_Fluid_{k + 1}.vtk")
+        if os.path.exists(frame):
+            velocities = vtk_vectors(frame, rb"velocity 3 (\d+) float\n")
+            samples.append({"time": k / fps, **speed_sample(vtk_points(frame), velocities)})
+    summary["speeds"] = samples
     shutil.rmtree(work, ignore_errors=True)
     return summary, fronts
 
 
-def run_ours(scc, spacing, end_time, threads, extra):
-    def one(t):
+def run_ours(scc, spacing, end_time, threads, extra, speeds=False):
+    def one(t, more=()):
         cmd = [scc, "sph", "dam-break", "--spacing", f"{spacing}m", "--end-time", f"{t}s",
-               "--threads", str(threads), "--json", *extra]
+               "--threads", str(threads), "--json", *more, *extra]
         return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
-    full = one(end_time)
+    full = one(end_time, ["--speeds", f"{1000 / SPEED_FPS:g}ms"] if speeds else [])
     early = one(0.3) if end_time > 0.3 else full
     return full, {0.3: early["front_tail"], end_time: full["front_tail"]}
+
+
+def print_speeds(theirs, ours):
+    """Both codes' speed samples side by side, matched by time (ours are taken after the
+    first step that reaches the time, so they lie up to one step later)."""
+    print()
+    print("| t (s) | DFSPH fastest (m/s) | at x, y, z (m) | 99.9th / 99th pct | ours fastest | "
+          "at x, y, z | 99.9th / 99th pct | our steps | fastest, ours / DFSPH |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    where = lambda s: ", ".join(f"{c:.2f}" for c in s["fastest_at"])
+    for d in theirs:
+        o = min(ours, key=lambda s: abs(s["time"] - d["time"]), default=None)
+        if o is None or abs(o["time"] - d["time"]) > 0.01:
+            continue
+        print(f"| {d['time']:.2f} | {d['max']:.2f} | {where(d)} | {d['p999']:.2f} / {d['p99']:.2f} "
+              f"| {o['max']:.2f} | {where(o)} | {o['p999']:.2f} / {o['p99']:.2f} | {o['steps']} "
+              f"| {o['max'] / max(d['max'], 1e-9):.2f} |")
 
 
 def main():
@@ -103,6 +152,8 @@ def main():
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--order", choices=["ours-first", "dfsph-first"], default="dfsph-first")
     p.add_argument("--out", help="write the measured numbers as JSON here")
+    p.add_argument("--speeds", action="store_true",
+                   help="also tabulate both codes' fluid speeds every 0.05 s")
     p.add_argument("extra", nargs="*", help="more `scc sph dam-break` flags (after --)")
     a = p.parse_args()
     if not os.path.exists(os.path.join(a.peer, "run.sh")):
@@ -111,9 +162,9 @@ def main():
     for who in (["dfsph", "ours"] if a.order == "dfsph-first" else ["ours", "dfsph"]):
         print(f"# running {who} ...", file=sys.stderr, flush=True)
         if who == "dfsph":
-            runs[who] = run_dfsph(a.peer, a.spacing, a.end_time, a.threads)
+            runs[who] = run_dfsph(a.peer, a.spacing, a.end_time, a.threads, a.speeds)
         else:
-            runs[who] = run_ours(a.scc, a.spacing, a.end_time, a.threads, a.extra)
+            runs[who] = run_ours(a.scc, a.spacing, a.end_time, a.threads, a.extra, a.speeds)
     (dfsph, dfsph_fronts), (ours, our_fronts) = runs["dfsph"], runs["ours"]
     n = ours["fluid_particles"]
     ratio = dfsph["wall_per_sim_s"] / ours["wall_per_sim_s"]
@@ -146,6 +197,8 @@ def main():
     print(f"our stage shares: neighbours {s['neighbours']:.0f} %, pressure {s['pressure']:.0f} %, "
           f"viscosity {s['viscosity']:.0f} %, other {s['other'] + s['time_step']:.0f} %; "
           f"{ours['pressure_iterations_per_step']:.1f} pressure CG iterations a step")
+    if a.speeds:
+        print_speeds(dfsph["speeds"], ours.get("speeds", []))
     if a.out:
         with open(a.out, "w") as f:
             json.dump({"ours": ours, "ours_fronts": our_fronts, "dfsph": dfsph,

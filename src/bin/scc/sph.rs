@@ -50,6 +50,12 @@ pub struct DamBreakArgs {
     /// Print the time and step count every 0.1 s of simulated time on stderr.
     #[arg(long)]
     progress: bool,
+    /// Sample the fluid's speeds every INTERVAL of simulated time, e.g. 50ms: the fastest
+    /// particle, where it is, and the 99.9th and 99th percentiles (`speeds` in the JSON).
+    /// The step sequence is the unsampled run's: each sample is taken after the first step
+    /// that reaches its time, not by shortening a step to land on it.
+    #[arg(long, value_parser = quantities::time_positive)]
+    speeds: Option<f64>,
 }
 
 pub fn run(command: SphCommand, json: bool) -> CliResult {
@@ -92,6 +98,47 @@ struct DamBreakReport {
     /// elsewhere), comparable to the reference's `peak_rss_mb`.
     peak_rss_bytes_per_particle: Option<f64>,
     engine: Work,
+    /// The speed samples of `--speeds`, in time order (empty without it).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    speeds: Vec<SpeedSample>,
+}
+
+/// The fluid's speeds after one step: what sets the CFL step (its fastest particle), and
+/// whether that particle is alone or the top of a crowd (the percentiles).
+#[derive(Serialize)]
+struct SpeedSample {
+    /// Simulated time of the step the sample follows, s (at or just past the nominal time).
+    time: f64,
+    steps: u64,
+    /// Largest fluid speed, m/s, and the position of that particle, m.
+    max: f64,
+    fastest_at: [f64; 3],
+    /// Speed exceeded by 0.1 % and by 1 % of the fluid particles, m/s.
+    p999: f64,
+    p99: f64,
+}
+
+impl SpeedSample {
+    fn of(simulation: &Simulation<3>) -> SpeedSample {
+        let v = simulation.velocities();
+        let mut order: Vec<(f64, usize)> = v.iter().map(|v| v.norm()).zip(0..).collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0));
+        // The k-th fastest with k = n / 1000: the same rule as the 0.1 % front.
+        let rank = |fraction: f64| {
+            let k = ((order.len() as f64 * fraction) as usize).min(order.len().saturating_sub(1));
+            order.get(k).map_or(0.0, |o| o.0)
+        };
+        let (max, fastest) = order.first().copied().unwrap_or((0.0, 0));
+        let x = simulation.positions().get(fastest).copied().unwrap_or_default();
+        SpeedSample {
+            time: simulation.time(),
+            steps: simulation.steps(),
+            max,
+            fastest_at: [x[0], x[1], x[2]],
+            p999: rank(1e-3),
+            p99: rank(1e-2),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -154,19 +201,38 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
         let setup_s = setup.elapsed().as_secs_f64();
         let clock = Instant::now();
         let mut shown = 0.0;
-        simulation.advance_to(args.end_time, |info| {
-            if args.progress && info.time >= shown + 0.1 - 1e-9 {
-                shown = info.time;
-                eprintln!(
-                    "t = {:.2} s, step {}, dt {:.2e} s, {:.1} s wall",
-                    info.time,
-                    info.step,
-                    info.dt,
-                    clock.elapsed().as_secs_f64()
-                );
+        let mut speeds = Vec::new();
+        // The last multiple of the interval sampled (a step longer than the interval passes
+        // several at once).
+        let mut sampled = 0.0;
+        let mut sampling = std::time::Duration::ZERO;
+        loop {
+            let next = args.speeds.map_or(f64::INFINITY, |interval| sampled + interval);
+            let reached = simulation.advance_while(args.end_time, |info| {
+                if args.progress && info.time >= shown + 0.1 - 1e-9 {
+                    shown = info.time;
+                    eprintln!(
+                        "t = {:.2} s, step {}, dt {:.2e} s, {:.1} s wall",
+                        info.time,
+                        info.step,
+                        info.dt,
+                        clock.elapsed().as_secs_f64()
+                    );
+                }
+                info.time < next - 1e-9
+            })?;
+            if let Some(interval) = args.speeds {
+                let start = Instant::now();
+                speeds.push(SpeedSample::of(&simulation));
+                sampling += start.elapsed();
+                sampled = (simulation.time() / interval + 1e-9).floor() * interval;
             }
-        })?;
-        let wall_s = clock.elapsed().as_secs_f64();
+            if reached {
+                break;
+            }
+        }
+        // The samples' sorting is the benchmark's, not the run's.
+        let wall_s = (clock.elapsed() - sampling).as_secs_f64();
         // Before the front's own neighbour list, which the stepping never holds beside its own.
         let peak = peak_rss();
         let work = *simulation.work();
@@ -203,10 +269,22 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             engine_bytes_per_particle: simulation.memory_bytes()? as f64 / n as f64,
             peak_rss_bytes_per_particle: peak.map(|b| b / n as f64),
             engine: work,
+            speeds,
         })
     })?;
     if json {
         return print_json(&report);
+    }
+    if !report.speeds.is_empty() {
+        println!("| t (s) | steps | fastest (m/s) | at x, y, z (m) | 99.9th percentile | 99th |");
+        println!("|---|---|---|---|---|---|");
+        for s in &report.speeds {
+            let [x, y, z] = s.fastest_at;
+            println!(
+                "| {:.3} | {} | {:.2} | {x:.3}, {y:.3}, {z:.3} | {:.2} | {:.2} |",
+                s.time, s.steps, s.max, s.p999, s.p99
+            );
+        }
     }
     {
         println!(
