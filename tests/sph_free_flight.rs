@@ -74,3 +74,50 @@ fn water_skating_on_a_floor_steps_by_its_speed_across_it_a_viscous_particle_does
     let (corner_dt, _) = first_step(corner, true);
     assert!((corner_dt - 0.25 * R0 / 8.0).abs() < 1e-12 * corner_dt, "{corner_dt}");
 }
+
+/// One particle in a closed 3D box 1 m on a side (3 wall layers), at h/r0 = 1.3 (support
+/// 2.6 r0: free flight 0.8 r0 a step against the CFL's 0.25 r0).
+fn lone_particle_3d(position: [f64; 3], velocity: [f64; 3]) -> Scene<3> {
+    let mut scene = Scene::<3>::new(R0, Fluid::water()).unwrap();
+    let walls = scene.add_body(Body::fixed("box")).unwrap();
+    let v = Vector::<3>::new;
+    scene.container(walls, v(0.0, 0.0, 0.0), v(1.0, 1.0, 1.0), 3, false).unwrap();
+    scene.fluid_particle(
+        v(position[0], position[1], position[2]),
+        v(velocity[0], velocity[1], velocity[2]),
+    );
+    scene
+}
+
+#[test]
+fn water_skating_up_the_edge_of_two_walls_flies_freely_along_it_not_into_it() {
+    let step = |position, velocity| {
+        let params = Params::<3> { free_flight_step: true, ..Params::default() };
+        let mut simulation = Simulation::new(lone_particle_3d(position, velocity), params).unwrap();
+        let dt = simulation.step().unwrap().dt;
+        (dt, simulation.positions()[0])
+    };
+    // In the vertical edge of the walls x = 0 and y = 0, r0 / 2 from each: both walls and
+    // the edge's own particles are within the support, and none is approached.
+    let edge = [0.5 * R0, 0.5 * R0, 0.5];
+    let (dt, x) = step(edge, [0.0, 0.0, 8.0]);
+    assert!((dt - 0.8 * R0 / 8.0).abs() < 1e-12 * dt, "{dt}");
+    // It slides on up the edge, held in it.
+    assert!((x[2] - (0.5 + 8.0 * dt)).abs() < 1e-3 * R0, "{x:?}");
+    for d in 0..2 {
+        assert!(x[d] > 0.25 * R0 && x[d] < 0.75 * R0, "{x:?}");
+    }
+    // Heading across the edge, into the wall x = 0 at 1 m/s and up it at 8: the CFL step on
+    // its speed across (1 m/s), which is longer than free flight on its speed (0.8 r0 over
+    // 8.06 m/s), so free flight binds.
+    let (dt, _) = step(edge, [-1.0, 0.0, 8.0]);
+    let speed = f64::hypot(1.0, 8.0);
+    assert!((dt - 0.8 * R0 / speed).abs() < 1e-12 * dt, "{dt}");
+    // Heading into the wall at 8 m/s: the CFL step on 8 m/s.
+    let (dt, _) = step(edge, [-8.0, 0.0, 1.0]);
+    assert!((dt - 0.25 * R0 / 8.0).abs() < 1e-12 * dt, "{dt}");
+    // Along the edge's diagonal wall particles' normals: the CFL step on that approach,
+    // (8, 8) / sqrt 2 against the edge particles' normal (-1, -1) / sqrt 2, i.e. 8 sqrt 2.
+    let (dt, _) = step(edge, [-8.0, -8.0, 0.0]);
+    assert!((dt - 0.25 * R0 / (8.0 * 2f64.sqrt())).abs() < 1e-9 * dt, "{dt}");
+}

@@ -23,9 +23,11 @@
 //! gap is at least `s - d - max(d, cfl r0)`, and keeping it at least `r0` (the spacing)
 //! needs `d <= s - (1 + cfl) r0` and `d <= (s - r0) / 2`. With `h/r0 = 1.3` (`s = 2.6 r0`)
 //! that is `d = 0.8 r0` against the CFL's `0.25 r0`; the limit never goes below the CFL's.
-//! A particle whose only neighbours are the particles of one flat wall flies freely along it
-//! as well: a flat wall's kernel sums do not change as the particle slides, so only its
-//! speed across the wall needs the CFL condition. This matters after a splash: in the DFSPH
+//! A particle whose only neighbours are wall particles flies freely along the walls as well:
+//! the kernel sums of a wall do not change as the particle slides along its surface, so only
+//! its speed across the walls (the largest approach to any wall particle's surface: on one
+//! flat wall its speed across it, in the edge of two walls its speed across either) needs
+//! the CFL condition. This matters after a splash: in the DFSPH
 //! reference scene the water thrown up a corner at 11 m/s skates up the side wall alone for
 //! 0.3 s and otherwise sets every step (docs/BENCHMARKS.md). A viscous particle alone on a
 //! wall is braked by it, and that braking needs the CFL step; so only a water-like particle
@@ -47,12 +49,12 @@ pub struct Limits {
 /// The fastest particles of a step (m/s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Speeds {
-    /// Of particles with a fluid neighbour within the support or on a wall that is not
-    /// flat, of every particle that is not water-like, of moving walls, and, across the
-    /// wall, of a particle alone on one flat wall.
+    /// Of particles with a fluid neighbour within the support, of every particle that is not
+    /// water-like, of moving walls, and, across the walls, of a particle whose only
+    /// neighbours are wall particles.
     pub interacting: f64,
     /// Of water-like fluid particles in free flight: no neighbour within the support, or
-    /// only the particles of one flat wall.
+    /// only wall particles.
     pub free: f64,
 }
 

@@ -62,10 +62,14 @@ impl<const D: usize> Simulation<D> {
     /// The fastest interacting and free-flying fluid particles ([`timestep::Speeds`]).
     ///
     /// Free flight: no neighbour within the support. A particle whose only neighbours are
-    /// the particles of one flat wall (every normal the same) also flies freely along it:
-    /// the wall's kernel sums do not change as it slides, so the CFL condition applies to its
-    /// speed across the wall only, and its speed along it to the free-flight distance. This
-    /// is the spray that skates up a wall after a corner jet (docs/BENCHMARKS.md).
+    /// wall particles also flies freely along the walls: the walls' kernel sums do not change
+    /// as it slides along every wall surface it sees, so the CFL condition applies to its
+    /// speed across them only (the largest `|(v - v_body) . n|` over its wall neighbours), and
+    /// its speed to the free-flight distance. On one flat wall that is its speed across it; in
+    /// the edge where two walls meet, its speed across either (water skating up the edge has
+    /// none). This is the spray that skates up a wall and up the corner's edge after a corner
+    /// jet (docs/BENCHMARKS.md); a particle heading into a corner, or past the end of a plate,
+    /// approaches the wall particles there and is stepped by the CFL condition.
     fn step_speeds(&self, list: &NeighbourList<D>) -> timestep::Speeds {
         if !self.params.free_flight_step {
             let max = self
@@ -106,18 +110,16 @@ impl<const D: usize> Simulation<D> {
                 if pairs.is_empty() {
                     return (0.0, speed);
                 }
-                let w0 = list.index[pairs.start] as usize - first;
-                let (normal, body) = (walls.normal[w0], walls.body[w0]);
-                let flat = list.index[pairs].iter().all(|&j| {
-                    let w = j as usize - first;
-                    walls.body[w] == body && walls.normal[w].dot(&normal) > 1.0 - 1e-9
-                });
-                if flat {
-                    let across = (v - body_velocity[body as usize]).dot(&normal).abs();
-                    (across, speed)
-                } else {
-                    (speed, 0.0)
-                }
+                // Its speed across the walls: the largest approach to any wall particle's
+                // surface, relative to that particle's body.
+                let across = list.index[pairs]
+                    .iter()
+                    .map(|&j| {
+                        let w = j as usize - first;
+                        (v - body_velocity[walls.body[w] as usize]).dot(&walls.normal[w]).abs()
+                    })
+                    .fold(0.0, f64::max);
+                (across, speed)
             })
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         timestep::Speeds { interacting, free }
