@@ -35,6 +35,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 FPS = 10
+G = 9.81
 SPEED_FPS = 20
 
 
@@ -69,9 +70,12 @@ def speed_sample(points, velocities):
                    for i, (vx, vy, vz) in enumerate(velocities))[::-1]
     rank = lambda f: order[min(int(len(order) * f), len(order) - 1)][0]
     x, y, z = points[order[0][1]]
+    # Mean |v|^2 / 2 + g y over the particles, y above the floor (DFSPH's box spans y 0..3).
+    energy = sum(0.5 * s * s for s, _ in order) / len(order) + G * sum(
+        p[1] for p in points) / len(points)
     # DFSPH's box spans x -2..2, z -0.75..0.75 across, y up.
     return {"max": order[0][0], "fastest_at": [x + 2.0, z + 0.75, y], "p999": rank(1e-3),
-            "p99": rank(1e-2)}
+            "p99": rank(1e-2), "energy": energy}
 
 
 def run_dfsph(peer, spacing, end_time, threads, speeds=False):
@@ -129,8 +133,9 @@ def print_speeds(theirs, ours):
     first step that reaches the time, so they lie up to one step later)."""
     print()
     print("| t (s) | DFSPH fastest (m/s) | at x, y, z (m) | 99.9th / 99th pct | ours fastest | "
-          "at x, y, z | 99.9th / 99th pct | our steps | fastest, ours / DFSPH |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "at x, y, z | 99.9th / 99th pct | our steps | fastest, ours / DFSPH | "
+          "energy (J/kg), DFSPH / ours |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     where = lambda s: ", ".join(f"{c:.2f}" for c in s["fastest_at"])
     for d in theirs:
         o = min(ours, key=lambda s: abs(s["time"] - d["time"]), default=None)
@@ -138,7 +143,7 @@ def print_speeds(theirs, ours):
             continue
         print(f"| {d['time']:.2f} | {d['max']:.2f} | {where(d)} | {d['p999']:.2f} / {d['p99']:.2f} "
               f"| {o['max']:.2f} | {where(o)} | {o['p999']:.2f} / {o['p99']:.2f} | {o['steps']} "
-              f"| {o['max'] / max(d['max'], 1e-9):.2f} |")
+              f"| {o['max'] / max(d['max'], 1e-9):.2f} | {d['energy']:.3f} / {o['energy']:.3f} |")
 
 
 def main():

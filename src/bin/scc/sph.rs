@@ -10,7 +10,7 @@ use serde::Serialize;
 use crate::output::{CliResult, print_json};
 use crate::quantities;
 use scc::sph::scene::cases;
-use scc::sph::{Body, Fluid, Params, Simulation, Work};
+use scc::sph::{Body, Fluid, Params, Rheology, Simulation, WallCondition, Work};
 
 #[derive(Subcommand)]
 pub enum SphCommand {
@@ -31,6 +31,14 @@ pub struct DamBreakArgs {
     /// width 5 cm above the floor as the reference's scene file places it.
     #[arg(long)]
     against_side_wall: bool,
+    /// The fluid's dynamic viscosity, e.g. 10 (Pa s; density 1000 kg/m^3). Default: water's
+    /// 1e-3. The reference's scene file sets a kinematic viscosity of 0.01 m^2/s, 10 Pa s.
+    #[arg(long, default_value_t = 1e-3)]
+    viscosity: f64,
+    /// Free-slip walls, as the reference's scene file has them (its boundary viscosity is
+    /// 0), instead of no-slip.
+    #[arg(long)]
+    free_slip: bool,
     /// Kernel support as h / r0 (1.0: DFSPH's support of 2 r0; the engine's default is 1.3).
     #[arg(long, default_value_t = 1.0)]
     smoothing_ratio: f64,
@@ -83,6 +91,8 @@ struct DamBreakReport {
     front_tail: f64,
     volume_error: f64,
     threads: usize,
+    viscosity: f64,
+    free_slip: bool,
     smoothing_ratio: f64,
     cfl: f64,
     max_dt: f64,
@@ -116,6 +126,9 @@ struct SpeedSample {
     /// Speed exceeded by 0.1 % and by 1 % of the fluid particles, m/s.
     p999: f64,
     p99: f64,
+    /// Mean mechanical energy per unit mass, `|v|^2 / 2 + g z` over the fluid particles
+    /// (z above the floor), J/kg: with no inflow it can only fall, by dissipation.
+    energy: f64,
 }
 
 impl SpeedSample {
@@ -130,6 +143,13 @@ impl SpeedSample {
         };
         let (max, fastest) = order.first().copied().unwrap_or((0.0, 0));
         let x = simulation.positions().get(fastest).copied().unwrap_or_default();
+        let g = simulation.params().gravity.norm();
+        let energy = v
+            .iter()
+            .zip(simulation.positions())
+            .map(|(v, x)| 0.5 * v.norm_squared() + g * x[2])
+            .sum::<f64>()
+            / v.len().max(1) as f64;
         SpeedSample {
             time: simulation.time(),
             steps: simulation.steps(),
@@ -137,6 +157,7 @@ impl SpeedSample {
             fastest_at: [x[0], x[1], x[2]],
             p999: rank(1e-3),
             p99: rank(1e-2),
+            energy,
         }
     }
 }
@@ -177,6 +198,13 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
         )
         .into());
     }
+    if !(args.viscosity.is_finite() && args.viscosity > 0.0) {
+        return Err(format!("--viscosity {} Pa s: must be positive", args.viscosity).into());
+    }
+    let mut walls = Body::fixed("box");
+    if args.free_slip {
+        walls.condition = WallCondition::FreeSlip;
+    }
     let params = Params::<3> {
         smoothing_ratio: args.smoothing_ratio,
         cfl: args.cfl,
@@ -194,8 +222,11 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             args.spacing,
             layers,
             !args.against_side_wall,
-            Fluid::water(),
-            Body::fixed("box"),
+            Fluid {
+                density: 1000.0,
+                rheology: Rheology::Newtonian { viscosity: args.viscosity },
+            },
+            walls,
         )?;
         let mut simulation = Simulation::new(scene, params)?;
         let setup_s = setup.elapsed().as_secs_f64();
@@ -253,6 +284,8 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             front_tail: tail_front(simulation.positions().iter().map(|x| x[0])),
             volume_error: simulation.volume_error()?,
             threads,
+            viscosity: args.viscosity,
+            free_slip: args.free_slip,
             smoothing_ratio: args.smoothing_ratio,
             cfl: args.cfl,
             max_dt: args.max_dt,
@@ -276,13 +309,16 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
         return print_json(&report);
     }
     if !report.speeds.is_empty() {
-        println!("| t (s) | steps | fastest (m/s) | at x, y, z (m) | 99.9th percentile | 99th |");
-        println!("|---|---|---|---|---|---|");
+        println!(
+            "| t (s) | steps | fastest (m/s) | at x, y, z (m) | 99.9th percentile | 99th | \
+             energy (J/kg) |"
+        );
+        println!("|---|---|---|---|---|---|---|");
         for s in &report.speeds {
             let [x, y, z] = s.fastest_at;
             println!(
-                "| {:.3} | {} | {:.2} | {x:.3}, {y:.3}, {z:.3} | {:.2} | {:.2} |",
-                s.time, s.steps, s.max, s.p999, s.p99
+                "| {:.3} | {} | {:.2} | {x:.3}, {y:.3}, {z:.3} | {:.2} | {:.2} | {:.4} |",
+                s.time, s.steps, s.max, s.p999, s.p99, s.energy
             );
         }
     }
@@ -292,8 +328,13 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             report.fluid_particles, report.wall_particles, threads
         );
         println!(
-            "  h/r0 {}, CFL {}, max dt {} s, pressure tolerance {:.0e}",
-            args.smoothing_ratio, args.cfl, args.max_dt, args.pressure_tolerance
+            "  viscosity {} Pa s, {} walls; h/r0 {}, CFL {}, max dt {} s, pressure tolerance {:.0e}",
+            args.viscosity,
+            if args.free_slip { "free-slip" } else { "no-slip" },
+            args.smoothing_ratio,
+            args.cfl,
+            args.max_dt,
+            args.pressure_tolerance
         );
         println!(
             "  {} steps to {:.3} s in {:.1} s wall ({:.1} s per simulated s, {:.3e} particle-steps/s)",
