@@ -120,6 +120,11 @@ struct SpeedSample {
     /// Simulated time of the step the sample follows, s (at or just past the nominal time).
     time: f64,
     steps: u64,
+    /// The size of that step, s, and the speed the CFL condition would take it on,
+    /// `cfl r0 / dt`, m/s: the fastest interacting particle's speed where the CFL condition
+    /// binds (a free-flying particle's or the force condition's step reads lower).
+    dt: f64,
+    step_speed: f64,
     /// Largest fluid speed, m/s, and the position of that particle, m.
     max: f64,
     fastest_at: [f64; 3],
@@ -133,6 +138,8 @@ struct SpeedSample {
 
 impl SpeedSample {
     fn of(simulation: &Simulation<3>) -> SpeedSample {
+        let dt = simulation.last_step().dt;
+        let step_speed = simulation.params().cfl * simulation.scene().spacing / dt;
         let v = simulation.velocities();
         let mut order: Vec<(f64, usize)> = v.iter().map(|v| v.norm()).zip(0..).collect();
         order.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -153,6 +160,8 @@ impl SpeedSample {
         SpeedSample {
             time: simulation.time(),
             steps: simulation.steps(),
+            dt,
+            step_speed,
             max,
             fastest_at: [x[0], x[1], x[2]],
             p999: rank(1e-3),
@@ -222,10 +231,7 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             args.spacing,
             layers,
             !args.against_side_wall,
-            Fluid {
-                density: 1000.0,
-                rheology: Rheology::Newtonian { viscosity: args.viscosity },
-            },
+            Fluid { density: 1000.0, rheology: Rheology::Newtonian { viscosity: args.viscosity } },
             walls,
         )?;
         let mut simulation = Simulation::new(scene, params)?;
@@ -310,15 +316,23 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
     }
     if !report.speeds.is_empty() {
         println!(
-            "| t (s) | steps | fastest (m/s) | at x, y, z (m) | 99.9th percentile | 99th | \
-             energy (J/kg) |"
+            "| t (s) | steps | dt (ms) | cfl r0 / dt (m/s) | fastest (m/s) | at x, y, z (m) | \
+             99.9th percentile | 99th | energy (J/kg) |"
         );
-        println!("|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|");
         for s in &report.speeds {
             let [x, y, z] = s.fastest_at;
             println!(
-                "| {:.3} | {} | {:.2} | {x:.3}, {y:.3}, {z:.3} | {:.2} | {:.2} | {:.4} |",
-                s.time, s.steps, s.max, s.p999, s.p99, s.energy
+                "| {:.3} | {} | {:.3} | {:.2} | {:.2} | {x:.3}, {y:.3}, {z:.3} | {:.2} | {:.2} | \
+                 {:.4} |",
+                s.time,
+                s.steps,
+                1e3 * s.dt,
+                s.step_speed,
+                s.max,
+                s.p999,
+                s.p99,
+                s.energy
             );
         }
     }
