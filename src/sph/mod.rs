@@ -134,11 +134,13 @@ pub struct Params<const D: usize> {
     /// the thesis's non-incremental scheme (§3.8), kept for comparison.
     pub incremental_pressure: bool,
     /// A water-like fluid particle (viscous number below 1e-3 at its CFL step) with no
-    /// neighbour within the support, or with only the particles of one flat wall, is in
-    /// free flight: its speed along the wall is limited by how far it may fly without landing
-    /// closer than r0 to another particle, not by the CFL condition ([`timestep`]). Default
-    /// true: 0.89-0.94x the steps of the DFSPH reference scene (0.77x at h/r0 = 1.0) at an
-    /// unchanged front, and the L-box (yield-stress) outputs bit-identical
+    /// neighbour within the support, or with only wall particles (on one flat wall, or in
+    /// the edge of two), is in free flight: its speed along the walls is limited by how far
+    /// it may fly without landing closer than r0 to another particle, not by the CFL
+    /// condition, which takes its speed across them ([`timestep`]). Default
+    /// true: 0.89-0.94x the steps of the DFSPH reference scene (0.77x at h/r0 = 1.0) on one
+    /// flat wall, and 773 against 890 steps under DFSPH's rule once the edge of two walls
+    /// counts too, at an unchanged front, and the L-box (yield-stress) outputs bit-identical
     /// (docs/BENCHMARKS.md); false applies the CFL condition to every particle.
     pub free_flight_step: bool,
     /// An open container the fluid may splash out of: a fluid particle outside its footprint
