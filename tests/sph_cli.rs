@@ -42,6 +42,9 @@ fn the_dam_break_refuses_a_bad_spacing_and_thread_count() {
         &["sph", "dam-break", "--spacing", "0mm"][..],
         &["sph", "dam-break", "--spacing", "1mm"],
         &["sph", "dam-break", "--threads", "0"],
+        &["sph", "dam-break", "--viscosity", "0"],
+        &["sph", "dam-break", "--viscosity", "-1"],
+        &["sph", "dam-break", "--viscosity", "nan"],
     ] {
         let o = scc(args);
         assert!(!o.status.success(), "{args:?} was accepted");
@@ -84,4 +87,34 @@ fn the_speed_samples_leave_the_run_unchanged_and_follow_the_free_fall() {
     }
     assert!(samples.last().unwrap()["time"].as_f64().unwrap() >= 0.2 - 1e-9);
     assert!(!scc(&["sph", "dam-break", "--speeds", "0ms"]).status.success());
+}
+
+#[test]
+fn the_scene_files_fluid_falls_freely_too_and_is_reported() {
+    // 10 Pa s in a free-slip box: the falling cube is sheared nowhere, so until it lands it
+    // falls at g t as water does.
+    let o = scc(&[
+        "sph",
+        "dam-break",
+        "--spacing",
+        "50mm",
+        "--end-time",
+        "0.05s",
+        "--json",
+        "--speeds",
+        "50ms",
+        "--viscosity",
+        "10",
+        "--free-slip",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["viscosity"].as_f64(), Some(10.0));
+    assert_eq!(v["free_slip"].as_bool(), Some(true));
+    let s = &v["speeds"][0];
+    let t = s["time"].as_f64().unwrap();
+    for key in ["max", "p99"] {
+        let speed = s[key].as_f64().unwrap();
+        assert!((speed / (9.81 * t) - 1.0).abs() < 0.02, "{key} {speed} m/s at {t} s");
+    }
 }
