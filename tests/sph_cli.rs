@@ -118,3 +118,31 @@ fn the_scene_files_fluid_falls_freely_too_and_is_reported() {
         assert!((speed / (9.81 * t) - 1.0).abs() < 0.02, "{key} {speed} m/s at {t} s");
     }
 }
+
+#[test]
+fn params_override_the_engine_and_a_misspelt_field_is_refused() {
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let args = ["sph", "dam-break", "--spacing", "50mm", "--end-time", "0.15s", "--json"];
+        let o = scc(&[&args[..], extra].concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let plain = run(&[]);
+    // An empty object keeps the flags' values, not the engine's defaults (h/r0 1.3, CFL 0.25).
+    let empty = run(&["--params", "{}"]);
+    assert_eq!(empty["front"], plain["front"]);
+    assert_eq!(empty["params"]["cfl"].as_f64(), Some(0.4));
+    assert_eq!(empty["params"]["smoothing_ratio"].as_f64(), Some(1.0));
+    let unshifted = run(&["--params", r#"{"shifting_coefficient": 0}"#]);
+    assert_eq!(unshifted["params"]["shifting_coefficient"].as_f64(), Some(0.0));
+    assert_ne!(unshifted["front"], plain["front"], "the override did not reach the engine");
+    // A field over a flag wins.
+    let cfl = run(&["--params", r#"{"cfl": 0.2}"#]);
+    assert_eq!(cfl["cfl"].as_f64(), Some(0.2));
+    assert!(cfl["steps"].as_u64() > plain["steps"].as_u64());
+    for bad in [r#"{"shifting": 0}"#, "[1]", "{", r#"{"cfl": 7}"#] {
+        let o = scc(&["sph", "dam-break", "--params", bad]);
+        assert!(!o.status.success(), "{bad} was accepted");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--params"), "{bad}");
+    }
+}

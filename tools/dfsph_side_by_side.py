@@ -5,6 +5,7 @@ machine (issue 24; docs/BENCHMARKS.md, "Side by side with DFSPH").
     python3 tools/dfsph_side_by_side.py --peer PEER_DIR [--scc target/release/scc]
                                         [--spacing 25mm] [--end-time 1s] [--order ours-first|dfsph-first]
                                         [--out docs/benchmarks/dfsph.json] [--speeds]
+                                        [--dfsph-viscosity NU]
                                         [-- extra scc sph dam-break flags]
 
 Runs, one after the other (never at once: OpenMP's threads and ours would share the cores):
@@ -16,6 +17,10 @@ Runs, one after the other (never at once: OpenMP's threads and ours would share 
 Both fronts use one rule on the particles alone: the x beyond which 0.1 % of the fluid lies,
 measured from the end wall (DFSPH's box spans x = -2..2 m, so its x is shifted by 2 m).
 Prints a markdown table: wall s per simulated s, steps, the ratio, both fronts, peak memory.
+
+`--dfsph-viscosity NU` sets the kinematic viscosity of DFSPH's fluid (m^2/s; its scene file
+has 0.01, 10^4 times water's, where ours defaults to water): 1e-6 runs water against water.
+`-- --viscosity 10 --free-slip` runs ours with the scene file's fluid and walls instead.
 
 `--speeds` also compares the speeds that set the CFL step: DFSPH's frames every 0.05 s
 (from its exported velocities; the export's cost is in its wall time) against
@@ -78,7 +83,7 @@ def speed_sample(points, velocities):
             "p99": rank(1e-2), "energy": energy}
 
 
-def run_dfsph(peer, spacing, end_time, threads, speeds=False):
+def run_dfsph(peer, spacing, end_time, threads, speeds=False, viscosity=None):
     work = tempfile.mkdtemp(prefix="dfsph-side-")
     copy = os.path.join(work, "peer")
     shutil.copytree(peer, copy)
@@ -94,6 +99,9 @@ def run_dfsph(peer, spacing, end_time, threads, speeds=False):
     c["dataExportFPS"] = fps
     c["particleAttributes"] = "velocity"
     c["stopAt"] = end_time
+    if viscosity is not None:
+        scene["Materials"][0]["Standard viscosity"]["viscosity"] = viscosity
+    summary_viscosity = scene["Materials"][0]["Standard viscosity"]["viscosity"]
     scene_path = os.path.join(scenes, "side_by_side.json")
     with open(scene_path, "w") as f:
         json.dump(scene, f, indent=1)
@@ -114,6 +122,7 @@ def run_dfsph(peer, spacing, end_time, threads, speeds=False):
             velocities = vtk_vectors(frame, rb"velocity 3 (\d+) float\n")
             samples.append({"time": k / fps, **speed_sample(vtk_points(frame), velocities)})
     summary["speeds"] = samples
+    summary["viscosity"] = summary_viscosity
     shutil.rmtree(work, ignore_errors=True)
     return summary, fronts
 
@@ -157,6 +166,8 @@ def main():
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--order", choices=["ours-first", "dfsph-first"], default="dfsph-first")
     p.add_argument("--out", help="write the measured numbers as JSON here")
+    p.add_argument("--dfsph-viscosity", type=float,
+                   help="kinematic viscosity of DFSPH's fluid, m^2/s (default: its scene file's, 0.01)")
     p.add_argument("--speeds", action="store_true",
                    help="also tabulate both codes' fluid speeds every 0.05 s")
     p.add_argument("extra", nargs="*", help="more `scc sph dam-break` flags (after --)")
@@ -167,7 +178,8 @@ def main():
     for who in (["dfsph", "ours"] if a.order == "dfsph-first" else ["ours", "dfsph"]):
         print(f"# running {who} ...", file=sys.stderr, flush=True)
         if who == "dfsph":
-            runs[who] = run_dfsph(a.peer, a.spacing, a.end_time, a.threads, a.speeds)
+            runs[who] = run_dfsph(a.peer, a.spacing, a.end_time, a.threads, a.speeds,
+                                  a.dfsph_viscosity)
         else:
             runs[who] = run_ours(a.scc, a.spacing, a.end_time, a.threads, a.extra, a.speeds)
     (dfsph, dfsph_fronts), (ours, our_fronts) = runs["dfsph"], runs["ours"]
@@ -191,9 +203,11 @@ def main():
                  f"{dfsph['peak_rss_mb'] * 2**20 / dfsph['particles']:.0f}", ""))
     rows.append(("our engine's arrays per fluid particle (B)",
                  f"{ours['engine_bytes_per_particle']:.0f}", "-", ""))
-    print(f"settings (ours): h/r0 {ours['smoothing_ratio']}, CFL {ours['cfl']}, max dt "
-          f"{ours['max_dt']} s, pressure tolerance {ours['pressure_tolerance']:g}, "
-          f"{ours['threads']} threads; order {a.order}")
+    print(f"settings (ours): viscosity {ours['viscosity']:g} Pa s, "
+          f"{'free-slip' if ours['free_slip'] else 'no-slip'} walls, h/r0 {ours['smoothing_ratio']}, "
+          f"CFL {ours['cfl']}, max dt {ours['max_dt']} s, pressure tolerance "
+          f"{ours['pressure_tolerance']:g}, {ours['threads']} threads; order {a.order}; DFSPH's "
+          f"kinematic viscosity {dfsph['viscosity']:g} m^2/s")
     print("| quantity | ours | DFSPH | ours / DFSPH |")
     print("|---|---|---|---|")
     for r in rows:

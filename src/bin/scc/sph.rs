@@ -64,6 +64,39 @@ pub struct DamBreakArgs {
     /// that reaches its time, not by shortening a step to land on it.
     #[arg(long, value_parser = quantities::time_positive)]
     speeds: Option<f64>,
+    /// Engine parameters over the flags above, as a JSON object of `scc::sph::Params`
+    /// fields, e.g. '{"shifting_coefficient": 0}' (an unknown field is an error); the
+    /// parameters run are reported as `params`.
+    #[arg(long, value_name = "JSON")]
+    params: Option<String>,
+}
+
+/// `base` with the fields of the JSON object `over` replaced. (Not by a round trip of
+/// `base` through JSON: serde_json writes the infinite `max_viscosity` as null.)
+fn override_params(base: Params<3>, over: &str) -> Result<Params<3>, String> {
+    let over: serde_json::Value =
+        serde_json::from_str(over).map_err(|e| format!("--params: not JSON: {e}"))?;
+    let serde_json::Value::Object(fields) = &over else {
+        return Err("--params: must be a JSON object of parameter fields".into());
+    };
+    let set = |name: &str| fields.contains_key(name);
+    let mut params: Params<3> =
+        serde_json::from_value(over.clone()).map_err(|e| format!("--params: {e}"))?;
+    // The fields it leaves out are the flags', not the engine's defaults.
+    if !set("smoothing_ratio") {
+        params.smoothing_ratio = base.smoothing_ratio;
+    }
+    if !set("cfl") {
+        params.cfl = base.cfl;
+    }
+    if !set("max_dt") {
+        params.max_dt = base.max_dt;
+    }
+    if !set("pressure_tolerance") {
+        params.pressure_tolerance = base.pressure_tolerance;
+    }
+    params.validate().map_err(|e| format!("--params: {e}"))?;
+    Ok(params)
 }
 
 pub fn run(command: SphCommand, json: bool) -> CliResult {
@@ -108,6 +141,8 @@ struct DamBreakReport {
     /// elsewhere), comparable to the reference's `peak_rss_mb`.
     peak_rss_bytes_per_particle: Option<f64>,
     engine: Work,
+    /// Every engine parameter of the run (`--params` included).
+    params: Params<3>,
     /// The speed samples of `--speeds`, in time order (empty without it).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     speeds: Vec<SpeedSample>,
@@ -214,13 +249,16 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
     if args.free_slip {
         walls.condition = WallCondition::FreeSlip;
     }
-    let params = Params::<3> {
+    let mut params = Params::<3> {
         smoothing_ratio: args.smoothing_ratio,
         cfl: args.cfl,
         max_dt: args.max_dt,
         pressure_tolerance: args.pressure_tolerance,
         ..Params::default()
     };
+    if let Some(over) = &args.params {
+        params = override_params(params, over)?;
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.map_or(0, |t| t as usize))
         .build()?;
@@ -292,10 +330,10 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             threads,
             viscosity: args.viscosity,
             free_slip: args.free_slip,
-            smoothing_ratio: args.smoothing_ratio,
-            cfl: args.cfl,
-            max_dt: args.max_dt,
-            pressure_tolerance: args.pressure_tolerance,
+            smoothing_ratio: params.smoothing_ratio,
+            cfl: params.cfl,
+            max_dt: params.max_dt,
+            pressure_tolerance: params.pressure_tolerance,
             pressure_iterations_per_step: work.pressure_iterations as f64 / steps,
             viscous_iterations_per_step: work.viscous_iterations as f64 / steps,
             shares: Shares {
@@ -308,6 +346,7 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             engine_bytes_per_particle: simulation.memory_bytes()? as f64 / n as f64,
             peak_rss_bytes_per_particle: peak.map(|b| b / n as f64),
             engine: work,
+            params,
             speeds,
         })
     })?;
@@ -345,10 +384,10 @@ fn dam_break(args: DamBreakArgs, json: bool) -> CliResult {
             "  viscosity {} Pa s, {} walls; h/r0 {}, CFL {}, max dt {} s, pressure tolerance {:.0e}",
             args.viscosity,
             if args.free_slip { "free-slip" } else { "no-slip" },
-            args.smoothing_ratio,
-            args.cfl,
-            args.max_dt,
-            args.pressure_tolerance
+            report.smoothing_ratio,
+            report.cfl,
+            report.max_dt,
+            report.pressure_tolerance
         );
         println!(
             "  {} steps to {:.3} s in {:.1} s wall ({:.1} s per simulated s, {:.3e} particle-steps/s)",
