@@ -110,7 +110,12 @@ def test_an_interrupted_sweep_started_again_runs_only_what_is_missing(tmp_path, 
     argv = ["lbox"] + COARSE + ["--yield-stress", "10:60:3", "--viscosity", "5,20", "--end-time", "1.0",
                                 "--interval", "0.1", "--workers", "1", "--out", str(tmp_path)]
     path = tmp_path / "results.csv"
-    process = subprocess.Popen([sys.executable, "-m", "scc_sweep", *argv], env=SWEEP_ENV, cwd=ROOT,
+    # A process killed outright cannot remove the FMU it extracted: keep it in this test's
+    # folder, not in /tmp.
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    env = dict(SWEEP_ENV, TMPDIR=str(scratch))
+    process = subprocess.Popen([sys.executable, "-m", "scc_sweep", *argv], env=env, cwd=ROOT,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and not (path.exists() and len(rows(path)) >= 2):
