@@ -140,6 +140,10 @@ fn params_override_the_engine_and_a_misspelt_field_is_refused() {
     let cfl = run(&["--params", r#"{"cfl": 0.2}"#]);
     assert_eq!(cfl["cfl"].as_f64(), Some(0.2));
     assert!(cfl["steps"].as_u64() > plain["steps"].as_u64());
+    // The reported parameters read back as they are (the uncapped viscosity is null there).
+    let echoed = run(&["--params", &unshifted["params"].to_string()]);
+    assert_eq!(echoed["params"], unshifted["params"]);
+    assert_eq!(echoed["front"], unshifted["front"]);
     for bad in [r#"{"shifting": 0}"#, "[1]", "{", r#"{"cfl": 7}"#] {
         let o = scc(&["sph", "dam-break", "--params", bad]);
         assert!(!o.status.success(), "{bad} was accepted");

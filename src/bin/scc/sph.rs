@@ -74,11 +74,16 @@ pub struct DamBreakArgs {
 /// `base` with the fields of the JSON object `over` replaced. (Not by a round trip of
 /// `base` through JSON: serde_json writes the infinite `max_viscosity` as null.)
 fn override_params(base: Params<3>, over: &str) -> Result<Params<3>, String> {
-    let over: serde_json::Value =
+    let mut over: serde_json::Value =
         serde_json::from_str(over).map_err(|e| format!("--params: not JSON: {e}"))?;
-    let serde_json::Value::Object(fields) = &over else {
+    let serde_json::Value::Object(fields) = &mut over else {
         return Err("--params: must be a JSON object of parameter fields".into());
     };
+    // The report writes the default, uncapped viscosity as null; read it back as that.
+    if fields.get("max_viscosity").is_some_and(|v| v.is_null()) {
+        fields.remove("max_viscosity");
+    }
+    let fields = fields.clone();
     let set = |name: &str| fields.contains_key(name);
     let mut params: Params<3> =
         serde_json::from_value(over.clone()).map_err(|e| format!("--params: {e}"))?;
