@@ -71,35 +71,27 @@ pub struct DamBreakArgs {
     params: Option<String>,
 }
 
-/// `base` with the fields of the JSON object `over` replaced. (Not by a round trip of
-/// `base` through JSON: serde_json writes the infinite `max_viscosity` as null.)
-fn override_params(base: Params<3>, over: &str) -> Result<Params<3>, String> {
-    let mut over: serde_json::Value =
+/// `flags` with the fields of the JSON object `over` replaced: both as JSON objects, the
+/// second's fields over the first's, read back as one.
+fn override_params(flags: Params<3>, over: &str) -> Result<Params<3>, String> {
+    let over: serde_json::Value =
         serde_json::from_str(over).map_err(|e| format!("--params: not JSON: {e}"))?;
-    let serde_json::Value::Object(fields) = &mut over else {
+    let serde_json::Value::Object(over) = over else {
         return Err("--params: must be a JSON object of parameter fields".into());
     };
-    // The report writes the default, uncapped viscosity as null; read it back as that.
-    if fields.get("max_viscosity").is_some_and(|v| v.is_null()) {
+    let serde_json::Value::Object(mut fields) =
+        serde_json::to_value(flags).map_err(|e| e.to_string())?
+    else {
+        return Err("the parameters did not serialise as an object".into());
+    };
+    fields.extend(over);
+    // serde_json writes the default, uncapped viscosity as null (in the flags' object and in
+    // the report a user may copy from): read it back as that default.
+    if fields.get("max_viscosity").is_some_and(serde_json::Value::is_null) {
         fields.remove("max_viscosity");
     }
-    let fields = fields.clone();
-    let set = |name: &str| fields.contains_key(name);
-    let mut params: Params<3> =
-        serde_json::from_value(over.clone()).map_err(|e| format!("--params: {e}"))?;
-    // The fields it leaves out are the flags', not the engine's defaults.
-    if !set("smoothing_ratio") {
-        params.smoothing_ratio = base.smoothing_ratio;
-    }
-    if !set("cfl") {
-        params.cfl = base.cfl;
-    }
-    if !set("max_dt") {
-        params.max_dt = base.max_dt;
-    }
-    if !set("pressure_tolerance") {
-        params.pressure_tolerance = base.pressure_tolerance;
-    }
+    let params: Params<3> = serde_json::from_value(serde_json::Value::Object(fields))
+        .map_err(|e| format!("--params: {e}"))?;
     params.validate().map_err(|e| format!("--params: {e}"))?;
     Ok(params)
 }
