@@ -249,6 +249,58 @@ pub fn bingham_slip_factor(
     navier_slip_factor(wall_depth, fluid_distance, spacing, viscosity / k)
 }
 
+/// The Bingham slip factors of one fluid particle's wall pairs, remembered by their inputs.
+///
+/// [`bingham_slip_factor`] costs two divisions and an `exp_m1`, and a particle near a wall
+/// has 10-30 wall pairs, but few distinct factors: the particles of one layer of a flat wall
+/// lie at one distance from it to the bit (`offset . n` with an axis normal is one coordinate
+/// difference), with one depth, normal and body. Each distinct set of inputs is computed once;
+/// a factor is reused only when every input is bitwise the same, so the results are those of
+/// calling the function every time.
+#[derive(Debug, Default)]
+pub struct SlipFactors {
+    entries: [([u64; 6], f64); SLIP_ENTRIES],
+    len: usize,
+    next: usize,
+}
+
+/// Distinct factors remembered per particle: the layers of one wall, or of the two walls of
+/// an edge, and the last one of a curved wall (each of whose particles has its own normal).
+const SLIP_ENTRIES: usize = 4;
+
+impl SlipFactors {
+    /// [`bingham_slip_factor`] of these inputs (`spacing` is the same for every call on one
+    /// memo: one scene).
+    #[inline]
+    pub fn factor(
+        &mut self,
+        wall_depth: f64,
+        fluid_distance: f64,
+        spacing: f64,
+        (viscosity, speed): (f64, f64),
+        coefficient: f64,
+        yield_stress: f64,
+    ) -> f64 {
+        let key = [wall_depth, fluid_distance, viscosity, speed, coefficient, yield_stress]
+            .map(f64::to_bits);
+        if let Some((_, beta)) = self.entries[..self.len].iter().find(|(k, _)| *k == key) {
+            return *beta;
+        }
+        let beta = bingham_slip_factor(
+            wall_depth,
+            fluid_distance,
+            spacing,
+            (viscosity, speed),
+            coefficient,
+            yield_stress,
+        );
+        self.entries[self.next] = (key, beta);
+        self.next = (self.next + 1) % SLIP_ENTRIES;
+        self.len = (self.len + 1).min(SLIP_ENTRIES);
+        beta
+    }
+}
+
 /// Kernel-averaged Adami pressure of wall particles:
 /// `p_w = (sum_f p_f W_wf + rho (g - a_w) . sum_f (x_w - x_f) W_wf) / sum_f W_wf`, or 0
 /// for a wall particle with no fluid within the kernel support.

@@ -58,17 +58,27 @@ pub const MIN_PAIR_DISTANCE: f64 = 0.5;
 /// (`offset = x_i - x_j` at the start of the step); each particle takes half of each pair's
 /// correction, all pairs at once (Jacobi), so the result does not depend on the order.
 /// Returns the number of particles moved.
+///
+/// `max_displacement` bounds how far any fluid particle moved over the step (`f64::INFINITY`
+/// when unknown). A pair can only have come closer than `limit` if it started closer than
+/// `limit + 2 max_displacement` (the triangle inequality), so the pairs beyond that, most of a
+/// neighbourhood, are passed over on their stored offset without gathering `x_j` and `v_j`.
+/// The test is conservative by a margin far above the rounding, so the moves are the same to
+/// the bit as with every pair visited (test `the_displacement_bound_changes_no_move`).
 pub fn separate_close_pairs<const D: usize>(
     list: &super::neighbours::NeighbourList<D>,
     periodicity: &super::neighbours::Periodicity<D>,
     positions: &mut [Vector<D>],
     velocities: &mut [Vector<D>],
     spacing: f64,
+    max_displacement: f64,
 ) -> usize {
     let limit = MIN_PAIR_DISTANCE * spacing;
     // With a margin over the rounding of `limit^2`: a pair beyond it is beyond `limit`, so
     // the square root and the exact test run only for the few pairs that may be close.
     let limit2 = limit * limit * (1.0 + 1e-9);
+    let reach = (limit + 2.0 * max_displacement) * (1.0 + 1e-9) + 1e-9 * spacing;
+    let reach2 = reach * reach;
     let corrections: Vec<Option<(Vector<D>, Vector<D>)>> = (0..list.len())
         .into_par_iter()
         .map(|i| {
@@ -99,11 +109,12 @@ pub fn separate_close_pairs<const D: usize>(
                 }
                 touched = true;
             };
-            for k in list.direct_pairs(i) {
+            let within_reach = |k: usize| list.offset[k].norm_squared() < reach2;
+            for k in list.direct_pairs(i).filter(|&k| within_reach(k)) {
                 let j = list.index[k] as usize;
                 visit(k, positions[j], velocities[j]);
             }
-            for k in list.image_pairs(i) {
+            for k in list.image_pairs(i).filter(|&k| within_reach(k)) {
                 let j = list.index[k] as usize;
                 let xj = periodicity.mirrors.reflect(list.image[k], &positions[j]);
                 visit(k, xj, list.seen_velocity(k, &velocities[j]));
@@ -172,7 +183,8 @@ mod tests {
         let p = Periodicity { axes: [None, None], mirrors: Default::default() };
         let grid = CellGrid::build(&positions, 0..3, kernel.support(), &p).unwrap();
         let list = NeighbourList::build(&positions, 3, &[&grid], &kernel, r0 * r0, &p);
-        let moved = separate_close_pairs(&list, &p, &mut positions, &mut velocities, r0);
+        let moved =
+            separate_close_pairs(&list, &p, &mut positions, &mut velocities, r0, f64::INFINITY);
         assert_eq!(moved, 2);
         assert!(((positions[1] - positions[0]).norm() - MIN_PAIR_DISTANCE * r0).abs() < 1e-15);
         // The approaching x velocities are gone, the rest untouched.
@@ -181,5 +193,50 @@ mod tests {
         assert_eq!(positions[2], Vector::<2>::new(0.0, 2.0 * r0));
         let after: Vector<2> = velocities.iter().sum();
         assert!((after - momentum).norm() < 1e-15);
+    }
+
+    #[test]
+    fn the_displacement_bound_changes_no_move() {
+        use super::super::kernel::Wendland;
+        use super::super::neighbours::{CellGrid, NeighbourList, Periodicity};
+        // A jittered lattice, every particle then moved by up to `step` in a pseudo-random
+        // direction: many pairs come closer than the limit, most stay far beyond its reach.
+        let r0 = 0.01;
+        let step = 0.3 * r0;
+        let mut seed = 12345u64;
+        let mut random = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut start = Vec::new();
+        for a in 0..20 {
+            for b in 0..20 {
+                let jitter = Vector::<2>::new(random(), random()) * (0.6 * r0);
+                start.push(Vector::<2>::new(a as f64 * r0, b as f64 * r0) + jitter);
+            }
+        }
+        let n = start.len();
+        let kernel = Wendland::<2>::new(1.5 * r0);
+        let p = Periodicity { axes: [None, None], mirrors: Default::default() };
+        let grid = CellGrid::build(&start, 0..n, kernel.support(), &p).unwrap();
+        let list = NeighbourList::build(&start, n, &[&grid], &kernel, r0 * r0, &p);
+        let moved: Vec<Vector<2>> = start
+            .iter()
+            .map(|x| {
+                let d = Vector::<2>::new(random(), random());
+                x + d * (step * random().abs() * 2.0 / d.norm().max(1e-12))
+            })
+            .collect();
+        let bound = moved.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+        let velocities: Vec<Vector<2>> =
+            (0..n).map(|_| Vector::<2>::new(random(), random())).collect();
+        let (mut x_all, mut v_all) = (moved.clone(), velocities.clone());
+        let all = separate_close_pairs(&list, &p, &mut x_all, &mut v_all, r0, f64::INFINITY);
+        let (mut x_bound, mut v_bound) = (moved, velocities);
+        let bounded = separate_close_pairs(&list, &p, &mut x_bound, &mut v_bound, r0, bound);
+        assert!(all > 20, "the cloud should have close pairs to separate ({all})");
+        assert_eq!(all, bounded);
+        assert_eq!(x_all, x_bound);
+        assert_eq!(v_all, v_bound);
     }
 }

@@ -16,7 +16,7 @@
 //! `v_n`, `gamma_dot = sqrt(2 D:D)`, `D = (grad v + grad v^T) / 2` with the Bonet-Lok corrected
 //! gradient. Walls act through ghost velocities (`boundary`).
 
-use super::boundary::{WallCondition, Walls, bingham_slip_factor, no_slip_factor};
+use super::boundary::{SlipFactors, WallCondition, Walls, no_slip_factor};
 use super::linear_solver::{SolveReport, conjugate_gradient};
 use super::neighbours::NeighbourList;
 use super::rheology::Rheology;
@@ -24,16 +24,17 @@ use super::{Matrix, Vector};
 use rayon::prelude::*;
 
 /// Velocity a wall particle presents to fluid particle `i` in the strain rate at time n; the
-/// wall is given by its inward normal and its depth behind the surface.
+/// wall is given by its inward normal and its depth behind the surface, its body by its
+/// velocity and wall law.
 #[inline]
 fn ghost_velocity<const D: usize>(
     vi: &Vector<D>,
     offset: &Vector<D>,
     (normal, depth): (&Vector<D>, f64),
-    wall_velocity: &Vector<D>,
-    condition: WallCondition,
+    (wall_velocity, condition): (&Vector<D>, WallCondition),
     spacing: f64,
     viscosity: f64,
+    factors: &mut SlipFactors,
 ) -> Vector<D> {
     match condition {
         WallCondition::NoSlip => {
@@ -45,7 +46,7 @@ fn ghost_velocity<const D: usize>(
             let distance = offset.dot(normal) - depth;
             let slip = vi - wall_velocity;
             let tangential = slip - normal * normal.dot(&slip);
-            let beta = bingham_slip_factor(
+            let beta = factors.factor(
                 depth,
                 distance,
                 spacing,
@@ -73,6 +74,7 @@ pub fn shear_rates<const D: usize>(
         .map(|i| {
             let vi = velocity[i];
             let mut grad = Matrix::<D>::zeros();
+            let mut factors = SlipFactors::default();
             for k in list.direct_pairs(i) {
                 let vj = velocity[list.index[k] as usize];
                 grad += (vj - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
@@ -87,10 +89,10 @@ pub fn shear_rates<const D: usize>(
                     &vi,
                     &list.offset[k],
                     (&walls.normal[w], walls.depth[w]),
-                    &body.velocity_now,
-                    body.condition,
+                    (&body.velocity_now, body.condition),
                     spacing,
                     previous_viscosity.get(i).copied().unwrap_or(f64::INFINITY),
+                    &mut factors,
                 );
                 grad += (ghost - vi) * (list.offset[k] * f64::from(list.gradient[k])).transpose();
             }
@@ -135,7 +137,12 @@ pub struct ViscousProblem<'a, const D: usize> {
 
 /// Per-pair wall coupling: scalar no-slip weight and Navier friction weight with its normal.
 #[inline]
-fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: usize) -> (f64, f64) {
+fn wall_weights<const D: usize>(
+    problem: &ViscousProblem<'_, D>,
+    i: usize,
+    k: usize,
+    factors: &mut SlipFactors,
+) -> (f64, f64) {
     let list = problem.list;
     let (w, body) = problem.walls.of(list.index[k] as usize);
     let normal = &problem.walls.normal[w];
@@ -151,7 +158,7 @@ fn wall_weights<const D: usize>(problem: &ViscousProblem<'_, D>, i: usize, k: us
             // Picard-lagged like the viscosity: the slip speed of v_n against the wall at n+1.
             let slip = problem.velocity[i] - body.velocity_next;
             let slip_speed = (slip - normal * normal.dot(&slip)).norm();
-            let beta = bingham_slip_factor(
+            let beta = factors.factor(
                 problem.walls.depth[w],
                 distance,
                 problem.spacing,
@@ -190,59 +197,64 @@ pub fn solve<const D: usize>(
         fluid_pairs += list.fluid_pairs(i).len();
     }
     first_fluid.push(fluid_pairs);
-    let coefficients: Vec<f64> = (0..n)
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            list.fluid_pairs(i).map(move |k| {
-                scale * f64::from(list.laplacian[k]) * pair_viscosity(i, list.index[k] as usize)
-            })
-        })
-        .collect();
-    // Per particle: the Jacobi preconditioner, the right-hand side with the walls' known
-    // velocities, and the wall operator.
-    let rows: Vec<(Vector<D>, Vector<D>, Matrix<D>)> = (0..n)
-        .into_par_iter()
-        .map(|i| {
+    let mut coefficients = vec![0.0; fluid_pairs];
+    let mut inverse_diagonal = vec![Vector::<D>::zeros(); n];
+    let mut rhs = vec![Vector::<D>::zeros(); n];
+    let mut wall_operator = vec![Matrix::<D>::zeros(); n];
+    // Per particle, in one pass that writes each array in place: its row of coefficients,
+    // the Jacobi preconditioner, the right-hand side with the walls' known velocities, and
+    // the wall operator.
+    let mut rest = coefficients.as_mut_slice();
+    let mut rows = Vec::with_capacity(n);
+    for i in 0..n {
+        let (row, tail) = rest.split_at_mut(first_fluid[i + 1] - first_fluid[i]);
+        rows.push(row);
+        rest = tail;
+    }
+    rows.into_par_iter()
+        .zip(inverse_diagonal.par_iter_mut())
+        .zip(rhs.par_iter_mut())
+        .zip(wall_operator.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (((row, inverse), rhs), operator))| {
             let mut diagonal = Vector::<D>::repeat(1.0);
-            let row = &coefficients[first_fluid[i]..first_fluid[i + 1]];
-            for (k, &weight) in list.fluid_pairs(i).zip(row) {
+            for (k, weight) in list.fluid_pairs(i).zip(row.iter_mut()) {
+                *weight = scale
+                    * f64::from(list.laplacian[k])
+                    * pair_viscosity(i, list.index[k] as usize);
                 if list.is_self_image(i, k) {
                     // `v_i - R v_i` has only the components normal to its planes, twice.
                     for axis in list.mirrors.flipped_axes(list.image[k]) {
-                        diagonal[axis] += 2.0 * weight;
+                        diagonal[axis] += 2.0 * *weight;
                     }
                 } else {
-                    diagonal += Vector::<D>::repeat(weight);
+                    diagonal += Vector::<D>::repeat(*weight);
                 }
             }
-            let mut rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;
+            *rhs = problem.velocity[i] + problem.acceleration[i] * problem.dt;
             let mut no_slip_sum = 0.0;
-            let mut operator = Matrix::<D>::zeros();
+            let mut factors = SlipFactors::default();
             for k in list.wall_pairs(i) {
                 // The wall weights depend on v_n only (the slip law is lagged).
-                let (no_slip, friction) = wall_weights(problem, i, k);
+                let (no_slip, friction) = wall_weights(problem, i, k, &mut factors);
                 let (w, body) = problem.walls.of(list.index[k] as usize);
                 let normal = problem.walls.normal[w];
                 let wall_velocity = body.velocity_next;
                 no_slip_sum += no_slip;
-                rhs += wall_velocity * (scale * no_slip);
+                *rhs += wall_velocity * (scale * no_slip);
                 if friction > 0.0 {
                     let tangential = wall_velocity - normal * normal.dot(&wall_velocity);
-                    rhs += tangential * (scale * friction);
-                    operator += (Matrix::<D>::identity() - normal * normal.transpose())
+                    *rhs += tangential * (scale * friction);
+                    *operator += (Matrix::<D>::identity() - normal * normal.transpose())
                         * (scale * friction);
                 }
             }
-            operator += Matrix::<D>::identity() * (scale * no_slip_sum);
+            *operator += Matrix::<D>::identity() * (scale * no_slip_sum);
             for d in 0..D {
                 diagonal[d] += operator[(d, d)];
             }
-            (diagonal.map(|d| 1.0 / d), rhs, operator)
-        })
-        .collect();
-    let inverse_diagonal: Vec<Vector<D>> = rows.iter().map(|r| r.0).collect();
-    let rhs: Vec<Vector<D>> = rows.iter().map(|r| r.1).collect();
-    let wall_operator: Vec<Matrix<D>> = rows.iter().map(|r| r.2).collect();
+            *inverse = diagonal.map(|d| 1.0 / d);
+        });
     let apply = |i: usize, v: &[Vector<D>]| {
         let vi = v[i];
         let direct = list.direct_pairs(i);

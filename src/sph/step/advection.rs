@@ -108,12 +108,18 @@ impl<const D: usize> Simulation<D> {
         velocities: &mut [Vector<D>],
     ) -> usize {
         let periodicity = &self.scene.periodicity;
+        let max_displacement = positions
+            .par_iter()
+            .zip(self.particles.fluid_positions())
+            .map(|(new, old)| periodicity.difference(new, old).norm())
+            .reduce(|| 0.0, f64::max);
         shifting::separate_close_pairs(
             &near.list,
             periodicity,
             positions,
             velocities,
             self.scene.spacing,
+            max_displacement,
         );
         let contacts = boundary::prevent_penetration(
             &near.list,
