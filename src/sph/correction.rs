@@ -68,52 +68,63 @@ pub fn compute<const D: usize>(
     kernel_at_spacing: f64,
     min_determinant: f64,
 ) -> LocalGeometry<D> {
-    let rows: Vec<(f64, f64, f64, Matrix<D>, Vector<D>, f64)> = (0..list.len())
+    let n = list.len();
+    let mut geometry = LocalGeometry {
+        number_density: vec![0.0; n],
+        fluid_number_density: vec![0.0; n],
+        position_divergence: vec![0.0; n],
+        correction: vec![Matrix::<D>::zeros(); n],
+        determinant: vec![0.0; n],
+        concentration_gradient: vec![Vector::<D>::zeros(); n],
+    };
+    // Each array written in place by one parallel pass: collecting the rows as tuples and
+    // then splitting them was six more passes, serial, over the fluid.
+    let out = &mut geometry;
+    (
+        out.number_density.par_iter_mut(),
+        out.fluid_number_density.par_iter_mut(),
+        out.position_divergence.par_iter_mut(),
+        out.correction.par_iter_mut(),
+        out.concentration_gradient.par_iter_mut(),
+        out.determinant.par_iter_mut(),
+    )
         .into_par_iter()
-        .map(|i| {
-            let mut density = self_kernel;
-            let mut fluid_density = self_kernel;
-            let mut moment = Matrix::<D>::zeros();
-            let mut concentration = Vector::<D>::zeros();
-            for k in list.pairs(i) {
-                let r = list.offset[k];
-                let f = f64::from(list.gradient[k]);
-                let w = list.kernel_value(k);
-                density += w;
-                if k < list.wall_start[i] {
-                    fluid_density += w;
+        .enumerate()
+        .for_each(
+            |(i, (number, fluid_number, divergence_out, correction, gradient, det_out))| {
+                let mut density = self_kernel;
+                let mut fluid_density = self_kernel;
+                let mut moment = Matrix::<D>::zeros();
+                let mut concentration = Vector::<D>::zeros();
+                for k in list.pairs(i) {
+                    let r = list.offset[k];
+                    let f = f64::from(list.gradient[k]);
+                    let w = list.kernel_value(k);
+                    density += w;
+                    if k < list.wall_start[i] {
+                        fluid_density += w;
+                    }
+                    moment -= (r * r.transpose()) * f;
+                    let ratio = w / kernel_at_spacing;
+                    let ratio2 = ratio * ratio;
+                    concentration += r * (f * (1.0 + 0.2 * ratio2 * ratio2));
                 }
-                moment -= (r * r.transpose()) * f;
-                let ratio = w / kernel_at_spacing;
-                let ratio2 = ratio * ratio;
-                concentration += r * (f * (1.0 + 0.2 * ratio2 * ratio2));
-            }
-            moment *= particle_volume;
-            let divergence = moment.trace();
-            let (inverse, det) = invert(&moment);
-            let correction = if det >= min_determinant && inverse.iter().all(|v| v.is_finite()) {
-                inverse
-            } else {
-                Matrix::<D>::identity()
-            };
-            (
-                density * particle_volume,
-                fluid_density * particle_volume,
-                divergence,
-                correction,
-                concentration * particle_volume,
-                det,
-            )
-        })
-        .collect();
-    LocalGeometry {
-        number_density: rows.iter().map(|r| r.0).collect(),
-        fluid_number_density: rows.iter().map(|r| r.1).collect(),
-        position_divergence: rows.iter().map(|r| r.2).collect(),
-        correction: rows.iter().map(|r| r.3).collect(),
-        concentration_gradient: rows.iter().map(|r| r.4).collect(),
-        determinant: rows.iter().map(|r| r.5).collect(),
-    }
+                moment *= particle_volume;
+                let divergence = moment.trace();
+                let (inverse, det) = invert(&moment);
+                *correction = if det >= min_determinant && inverse.iter().all(|v| v.is_finite()) {
+                    inverse
+                } else {
+                    Matrix::<D>::identity()
+                };
+                *number = density * particle_volume;
+                *fluid_number = fluid_density * particle_volume;
+                *divergence_out = divergence;
+                *gradient = concentration * particle_volume;
+                *det_out = det;
+            },
+        );
+    geometry
 }
 
 #[cfg(test)]

@@ -98,43 +98,37 @@ pub enum PressureMode {
     DensityCorrection,
 }
 
-/// Divergence of v* at every fluid particle (1/s).
-pub fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>) -> Vec<f64> {
+/// Divergence of v* at fluid particle `i` (1/s).
+///
+/// The plain kernel gradient: the corrected one couples the tangential velocity of a surge
+/// tip into its divergence through B's off-diagonal terms and makes the tip unstable
+/// (measured in the dam break). The plain form is exact for uniform flow, which is what
+/// matters for the source. (It was written as the product with an identity B, whose nine
+/// multiplications per pair the compiler may not drop; the sums are the same.)
+fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>, i: usize) -> f64 {
     let list = problem.list;
     let walls = &problem.walls;
-    (0..list.len())
-        .into_par_iter()
-        .map(|i| {
-            let vi = problem.velocity[i];
-            // The plain kernel gradient: the corrected one couples the tangential velocity
-            // of a surge tip into its divergence through B's off-diagonal terms and makes the
-            // tip unstable (measured in the dam break). The plain form is exact for uniform
-            // flow, which is what matters for the source.
-            let b = Matrix::<D>::identity();
-            let mut divergence = 0.0;
-            for k in list.direct_pairs(i) {
-                let vj = problem.velocity[list.index[k] as usize];
-                divergence += (vj - vi).dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
-            }
-            for k in list.image_pairs(i) {
-                let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
-                divergence += (vj - vi).dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
-            }
-            for k in list.wall_pairs(i) {
-                let (w, body) = walls.of(list.index[k] as usize);
-                let normal = walls.normal[w];
-                let wall_velocity =
-                    body.velocity_next + body.gravity_minus_acceleration * problem.dt;
-                // Only the normal relative velocity compresses the fluid against a wall; the
-                // tangential part would leak in through the off-diagonal terms of B at a
-                // truncated neighbourhood (the tip of a surge) and feed back on its speed.
-                let approach = (wall_velocity - vi).dot(&normal);
-                divergence +=
-                    approach * normal.dot(&(b * list.offset[k])) * f64::from(list.gradient[k]);
-            }
-            divergence * problem.volume
-        })
-        .collect()
+    let vi = problem.velocity[i];
+    let mut divergence = 0.0;
+    for k in list.direct_pairs(i) {
+        let vj = problem.velocity[list.index[k] as usize];
+        divergence += (vj - vi).dot(&list.offset[k]) * f64::from(list.gradient[k]);
+    }
+    for k in list.image_pairs(i) {
+        let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
+        divergence += (vj - vi).dot(&list.offset[k]) * f64::from(list.gradient[k]);
+    }
+    for k in list.wall_pairs(i) {
+        let (w, body) = walls.of(list.index[k] as usize);
+        let normal = walls.normal[w];
+        let wall_velocity = body.velocity_next + body.gravity_minus_acceleration * problem.dt;
+        // Only the normal relative velocity compresses the fluid against a wall; the
+        // tangential part would leak in through the off-diagonal terms of B at a truncated
+        // neighbourhood (the tip of a surge) and feed back on its speed.
+        let approach = (wall_velocity - vi).dot(&normal);
+        divergence += approach * normal.dot(&list.offset[k]) * f64::from(list.gradient[k]);
+    }
+    divergence * problem.volume
 }
 
 /// Solves for the pressure (Pa) in place; `pressure` holds the warm start on entry.
@@ -234,10 +228,6 @@ pub fn solve<const D: usize>(
 fn right_hand_side<const D: usize>(problem: &PressureProblem<'_, D>, active: &[bool]) -> Vec<f64> {
     let list = problem.list;
     let n = list.len();
-    let divergence = match problem.mode {
-        PressureMode::Projection => velocity_divergence(problem),
-        PressureMode::DensityCorrection => Vec::new(),
-    };
     let rho = problem.density;
     let dt = problem.dt;
     (0..n)
@@ -256,7 +246,9 @@ fn right_hand_side<const D: usize>(problem: &PressureProblem<'_, D>, active: &[b
             if problem.mode == PressureMode::DensityCorrection {
                 return invariance;
             }
-            let source = rho / dt * divergence[i] - invariance;
+            // The divergence is summed here, in the pass over the pairs that forms the row,
+            // and only for the rows that are solved.
+            let source = rho / dt * velocity_divergence(problem, i) - invariance;
             let mut wall_term = 0.0;
             let mut first_moment = Vector::<D>::zeros();
             for k in list.pairs(i) {
