@@ -4,7 +4,7 @@
 //! and Shao & Lo (2003), `(lap p)_i = sum_j V_j 2 (p_i - p_j) r_ij . grad W_ij / (r_ij^2 + 0.01 h^2)`,
 //! which needs only first kernel derivatives and gives a symmetric positive definite matrix.
 //! The divergence `div v*_i = sum_j V_j (v*_j - v*_i) . grad W_ij` uses the plain kernel
-//! gradient, not the corrected one of Eq. 3.27 (see `velocity_divergence`). Because an approximate projection never removes the
+//! gradient, not the corrected one of Eq. 3.27 (see `divergence_and_first_moment`). Because an approximate projection never removes the
 //! divergence exactly, particle volumes drift; the source is blended with a density-invariance
 //! term (Asai et al. 2012), `+ gamma rho (theta0 - theta_i) / (theta0 dt t_r)` (`theta` the
 //! kernel number density), which feeds the accumulated compression or expansion back into the
@@ -98,25 +98,32 @@ pub enum PressureMode {
     DensityCorrection,
 }
 
-/// Divergence of v* at fluid particle `i` (1/s).
+/// Divergence of v* at fluid particle `i` (1/s), and the first moment of its Laplacian
+/// weights `-sum_k a_k r_k` (over every pair, walls included), in one pass over its pairs.
 ///
 /// The plain kernel gradient: the corrected one couples the tangential velocity of a surge
 /// tip into its divergence through B's off-diagonal terms and makes the tip unstable
 /// (measured in the dam break). The plain form is exact for uniform flow, which is what
 /// matters for the source. (It was written as the product with an identity B, whose nine
 /// multiplications per pair the compiler may not drop; the sums are the same.)
-fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>, i: usize) -> f64 {
+fn divergence_and_first_moment<const D: usize>(
+    problem: &PressureProblem<'_, D>,
+    i: usize,
+) -> (f64, Vector<D>) {
     let list = problem.list;
     let walls = &problem.walls;
     let vi = problem.velocity[i];
     let mut divergence = 0.0;
+    let mut first_moment = Vector::<D>::zeros();
     for k in list.direct_pairs(i) {
         let vj = problem.velocity[list.index[k] as usize];
         divergence += (vj - vi).dot(&list.offset[k]) * f64::from(list.gradient[k]);
+        first_moment -= list.offset[k] * f64::from(list.laplacian[k]);
     }
     for k in list.image_pairs(i) {
         let vj = list.seen_velocity(k, &problem.velocity[list.index[k] as usize]);
         divergence += (vj - vi).dot(&list.offset[k]) * f64::from(list.gradient[k]);
+        first_moment -= list.offset[k] * f64::from(list.laplacian[k]);
     }
     for k in list.wall_pairs(i) {
         let (w, body) = walls.of(list.index[k] as usize);
@@ -127,8 +134,9 @@ fn velocity_divergence<const D: usize>(problem: &PressureProblem<'_, D>, i: usiz
         // neighbourhood (the tip of a surge) and feed back on its speed.
         let approach = (wall_velocity - vi).dot(&normal);
         divergence += approach * normal.dot(&list.offset[k]) * f64::from(list.gradient[k]);
+        first_moment -= list.offset[k] * f64::from(list.laplacian[k]);
     }
-    divergence * problem.volume
+    (divergence * problem.volume, first_moment)
 }
 
 /// Solves for the pressure (Pa) in place; `pressure` holds the warm start on entry.
@@ -248,12 +256,9 @@ fn right_hand_side<const D: usize>(problem: &PressureProblem<'_, D>, active: &[b
             }
             // The divergence is summed here, in the pass over the pairs that forms the row,
             // and only for the rows that are solved.
-            let source = rho / dt * velocity_divergence(problem, i) - invariance;
+            let (divergence, first_moment) = divergence_and_first_moment(problem, i);
+            let source = rho / dt * divergence - invariance;
             let mut wall_term = 0.0;
-            let mut first_moment = Vector::<D>::zeros();
-            for k in list.pairs(i) {
-                first_moment -= list.offset[k] * f64::from(list.laplacian[k]);
-            }
             wall_term -= first_moment.dot(&problem.deferred_gradient);
             for k in list.wall_pairs(i) {
                 let (_, body) = problem.walls.of(list.index[k] as usize);
