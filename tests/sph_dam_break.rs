@@ -290,3 +290,34 @@ fn an_inertial_bingham_slump_stops_beyond_the_lubrication_profile() {
         assert!(r < 1.0 && r > 0.8, "heights over the lubrication profile: {r}");
     }
 }
+
+/// The measurements that build a neighbour list of their own between steps (volume error,
+/// front, memory) build it in the step's spare storage: the run must be the same to the bit
+/// as one without them, and each measurement the one a fresh copy (empty storage) makes (the
+/// memory estimate counts the list's storage, which keeps the last step's margins: within
+/// 10 % of a fresh list's).
+#[test]
+fn measurements_between_steps_leave_the_run_unchanged() {
+    let fluid = scc::sph::scene::Fluid {
+        density: 1000.0,
+        rheology: scc::sph::Rheology::Newtonian { viscosity: 1e-3 },
+    };
+    let scene =
+        scc::sph::scene::cases::dam_break::<2>(&[0.1, 0.1], &[0.4, 0.2], 0.005, fluid).unwrap();
+    let params = scc::sph::Params::default();
+    let mut plain = scc::sph::Simulation::new(scene.clone(), params).unwrap();
+    let mut measured = scc::sph::Simulation::new(scene, params).unwrap();
+    for _ in 0..30 {
+        plain.step().unwrap();
+        measured.step().unwrap();
+        let fresh = measured.clone();
+        assert_eq!(measured.volume_error().unwrap(), fresh.volume_error().unwrap());
+        assert_eq!(measured.front_position(0).unwrap(), fresh.front_position(0).unwrap());
+        let (bytes, fresh_bytes) =
+            (measured.memory_bytes().unwrap(), fresh.memory_bytes().unwrap());
+        assert!(bytes.abs_diff(fresh_bytes) * 10 < fresh_bytes, "{bytes} against {fresh_bytes}");
+    }
+    assert_eq!(plain.positions(), measured.positions());
+    assert_eq!(plain.velocities(), measured.velocities());
+    assert_eq!(plain.pressures(), measured.pressures());
+}

@@ -52,12 +52,39 @@ pub struct Simulation<const D: usize> {
 
 /// Storage reused from step to step; never state (a clone starts empty, so a copy of a
 /// simulation does not copy hundreds of MB of buffers).
+///
+/// Behind a mutex so that the measurements that take `&self` and need a neighbour list of
+/// their own ([`Simulation::volume_error`]) build it in this storage too: a second list
+/// beside the spare one was the process's peak at the end of a run (about 1 KB per fluid
+/// particle of the reference scene).
 #[derive(Default)]
-pub(super) struct Spare<const D: usize>(pub(super) NeighbourList<D>);
+pub(super) struct Spare<const D: usize>(std::sync::Mutex<NeighbourList<D>>);
 
 impl<const D: usize> Clone for Spare<D> {
     fn clone(&self) -> Self {
-        Spare(NeighbourList::default())
+        Spare::default()
+    }
+}
+
+impl<const D: usize> Spare<D> {
+    /// The stored list, for a step to rebuild (the storage is empty until it comes back).
+    pub(super) fn take(&mut self) -> NeighbourList<D> {
+        std::mem::take(self.0.get_mut().unwrap_or_else(|poisoned| poisoned.into_inner()))
+    }
+
+    /// Gives a list's storage back for the next step.
+    pub(super) fn put(&mut self, list: NeighbourList<D>) {
+        *self.0.get_mut().unwrap_or_else(|poisoned| poisoned.into_inner()) = list;
+    }
+
+    /// Runs `f` on the stored list from a shared reference, or on a fresh one when another
+    /// thread holds the storage.
+    fn with<R>(&self, f: impl FnOnce(&mut NeighbourList<D>) -> R) -> R {
+        match self.0.try_lock() {
+            Ok(mut list) => f(&mut list),
+            Err(std::sync::TryLockError::Poisoned(poisoned)) => f(&mut poisoned.into_inner()),
+            Err(std::sync::TryLockError::WouldBlock) => f(&mut NeighbourList::default()),
+        }
     }
 }
 
@@ -245,12 +272,6 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    fn build_neighbours(&self) -> Result<(NeighbourList<D>, CellGrid<D>)> {
-        let mut list = NeighbourList::default();
-        let grid = self.build_neighbours_into(&mut list)?;
-        Ok((list, grid))
-    }
-
     /// The lattice every per-step grid is cut on: the fixed walls' grid, which depends on
     /// the scene alone (so a restored state bins exactly as the original run), or none
     /// (each grid from its particles' lower bound) in a scene without fixed walls.
@@ -311,16 +332,18 @@ impl<const D: usize> Simulation<D> {
     }
 
     fn measure_volume(&self) -> Result<f64> {
-        let (list, _) = self.build_neighbours()?;
-        let geometry = self.geometry(&list);
-        let (_, region) = free_surface::classify_with_density(
-            &list,
-            &geometry.position_divergence,
-            self.params.free_surface_threshold,
-            &geometry.number_density,
-            self.reference_number_density,
-        );
-        Ok(self.volume_from(&geometry, &region))
+        self.spare.with(|list| {
+            self.build_neighbours_into(list)?;
+            let geometry = self.geometry(list);
+            let (_, region) = free_surface::classify_with_density(
+                list,
+                &geometry.position_divergence,
+                self.params.free_surface_threshold,
+                &geometry.number_density,
+                self.reference_number_density,
+            );
+            Ok(self.volume_from(&geometry, &region))
+        })
     }
 
     pub(super) fn body_states(&self, dt: f64) -> Vec<BodyState<D>> {
@@ -510,8 +533,10 @@ impl<const D: usize> Simulation<D> {
     /// of fluid within its support, so isolated splashes do not count), plus r0/2 (the edge of
     /// the particle's volume).
     pub fn front_position(&self, axis: usize) -> Result<f64> {
-        let (list, _) = self.build_neighbours()?;
-        let geometry = self.geometry(&list);
+        let geometry = self.spare.with(|list| -> Result<_> {
+            self.build_neighbours_into(list)?;
+            Ok(self.geometry(list))
+        })?;
         let limit = 0.4 * self.reference_number_density;
         let front = (0..self.particles.fluid_count())
             .filter(|&i| geometry.fluid_number_density[i] >= limit)
@@ -575,13 +600,13 @@ impl<const D: usize> Simulation<D> {
 
     /// Bytes of particle state and per-step neighbour data (an estimate of the working set).
     pub fn memory_bytes(&self) -> Result<usize> {
-        let (list, grid) = self.build_neighbours()?;
+        let (list_bytes, grid_bytes) = self.spare.with(|list| -> Result<_> {
+            let grid = self.build_neighbours_into(list)?;
+            Ok((list.memory_bytes(), grid.memory_bytes()))
+        })?;
         let n = self.particles.fluid_count();
         let per_fluid = 8 * (2 * D + 4) + 8 * (D * D + 2 * D + 4);
         let walls = self.particles.positions.len() - n;
-        Ok(list.memory_bytes()
-            + grid.memory_bytes()
-            + n * per_fluid
-            + walls * (8 * (2 * D + 1) + 2))
+        Ok(list_bytes + grid_bytes + n * per_fluid + walls * (8 * (2 * D + 1) + 2))
     }
 }

@@ -178,7 +178,7 @@ impl<const D: usize> Simulation<D> {
         viscosity: Vec<f64>,
         dt: f64,
     ) -> Result<()> {
-        self.spare.0 = near.list;
+        self.spare.put(near.list);
         let n = self.particles.fluid_count();
         self.particles.positions[..n].copy_from_slice(&moved.positions);
         let fluid = &mut self.particles.fluid;

@@ -29,7 +29,7 @@ impl<const D: usize> Simulation<D> {
         if interval > 0 && self.steps.is_multiple_of(interval as u64) {
             self.reorder_fluid()?;
         }
-        let mut list = std::mem::take(&mut self.spare.0);
+        let mut list = self.spare.take();
         self.build_neighbours_into(&mut list)?;
         let mut geometry = self.geometry(&list);
         let (surface, region) = free_surface::classify_with_density(
