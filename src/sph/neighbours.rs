@@ -676,7 +676,7 @@ fn with_margin(found: usize) -> usize {
 }
 
 /// Splits `data` into consecutive mutable pieces of the given lengths.
-fn split_lengths<'a, T>(mut data: &'a mut [T], lengths: &[usize]) -> Vec<&'a mut [T]> {
+pub(crate) fn split_lengths<'a, T>(mut data: &'a mut [T], lengths: &[usize]) -> Vec<&'a mut [T]> {
     let mut pieces = Vec::with_capacity(lengths.len());
     for &n in lengths {
         let (head, tail) = data.split_at_mut(n);

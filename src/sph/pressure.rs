@@ -104,8 +104,8 @@ pub enum PressureMode {
 /// The plain kernel gradient: the corrected one couples the tangential velocity of a surge
 /// tip into its divergence through B's off-diagonal terms and makes the tip unstable
 /// (measured in the dam break). The plain form is exact for uniform flow, which is what
-/// matters for the source. (It was written as the product with an identity B, whose nine
-/// multiplications per pair the compiler may not drop; the sums are the same.)
+/// matters for the source. The offsets enter as they are, not through a product with an
+/// identity B, whose multiplications by 0 the compiler may not drop.
 fn divergence_and_first_moment<const D: usize>(
     problem: &PressureProblem<'_, D>,
     i: usize,

@@ -18,7 +18,7 @@
 
 use super::boundary::{SlipFactors, WallCondition, Walls, no_slip_factor};
 use super::linear_solver::{SolveReport, conjugate_gradient};
-use super::neighbours::NeighbourList;
+use super::neighbours::{NeighbourList, split_lengths};
 use super::rheology::Rheology;
 use super::{Matrix, Vector};
 use rayon::prelude::*;
@@ -204,14 +204,9 @@ pub fn solve<const D: usize>(
     // Per particle, in one pass that writes each array in place: its row of coefficients,
     // the Jacobi preconditioner, the right-hand side with the walls' known velocities, and
     // the wall operator.
-    let mut rest = coefficients.as_mut_slice();
-    let mut rows = Vec::with_capacity(n);
-    for i in 0..n {
-        let (row, tail) = rest.split_at_mut(first_fluid[i + 1] - first_fluid[i]);
-        rows.push(row);
-        rest = tail;
-    }
-    rows.into_par_iter()
+    let lengths: Vec<usize> = first_fluid.windows(2).map(|w| w[1] - w[0]).collect();
+    split_lengths(&mut coefficients, &lengths)
+        .into_par_iter()
         .zip(inverse_diagonal.par_iter_mut())
         .zip(rhs.par_iter_mut())
         .zip(wall_operator.par_iter_mut())
