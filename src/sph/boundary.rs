@@ -283,7 +283,10 @@ impl SlipFactors {
     ) -> f64 {
         let key = [wall_depth, fluid_distance, viscosity, speed, coefficient, yield_stress]
             .map(f64::to_bits);
-        if let Some((_, beta)) = self.entries[..self.len].iter().find(|(k, _)| *k == key) {
+        // Compared word by word with one branch per entry: `==` on `[u64; 6]` is a call
+        // to libc's `bcmp`, which measured 4.8 % of the L-box case on one thread.
+        let same = |k: &[u64; 6]| k.iter().zip(&key).fold(0, |acc, (a, b)| acc | (a ^ b)) == 0;
+        if let Some((_, beta)) = self.entries[..self.len].iter().find(|(k, _)| same(k)) {
             return *beta;
         }
         let beta = bingham_slip_factor(
