@@ -247,6 +247,15 @@ impl<const D: usize> Periodicity<D> {
     }
 }
 
+/// `v.floor() as isize`, for every `v` (NaN and the saturated ends included), without the
+/// call to libm's `floor` that the baseline x86-64 target makes of `f64::floor` (no SSE4.1
+/// `roundsd`): the truncation toward zero, one less where it rounded a negative value up.
+#[inline]
+fn floor_to_isize(v: f64) -> isize {
+    let t = v as isize;
+    t.saturating_sub(isize::from((t as f64) > v))
+}
+
 /// Particles `range` of a position array binned into cubic cells.
 #[derive(Debug, Clone)]
 pub struct CellGrid<const D: usize> {
@@ -374,7 +383,7 @@ impl<const D: usize> CellGrid<D> {
     fn cell_of(&self, x: &Vector<D>) -> [isize; D] {
         let mut c = [0isize; D];
         for d in 0..D {
-            let k = ((x[d] - self.origin[d]) / self.cell[d]).floor() as isize;
+            let k = floor_to_isize((x[d] - self.origin[d]) / self.cell[d]);
             c[d] = if self.periodic[d] { k.rem_euclid(self.dims[d] as isize) } else { k };
         }
         c
@@ -950,6 +959,35 @@ impl<const D: usize> NeighbourList<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_to_isize_is_floor_then_cast() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1e-300,
+            2.999_999_999_999_999_6,
+            -2.999_999_999_999_999_6,
+            4503599627370495.5,
+            -4503599627370495.5,
+            9.3e18,
+            -9.3e18,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+        ];
+        values.extend((-2000..2000).map(|k| k as f64 * 0.0137));
+        for v in values {
+            assert_eq!(floor_to_isize(v), v.floor() as isize, "{v}");
+        }
+    }
 
     fn brute_force(
         positions: &[Vector<2>],
