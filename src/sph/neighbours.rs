@@ -661,14 +661,37 @@ impl<const D: usize> Candidates<D> {
     }
 
     /// `|x - x_j|^2` for every candidate into `distance2`.
+    ///
+    /// In 2D and 3D one pass over the coordinates, summed as `(d0^2 + d1^2) + d2^2`: the
+    /// order of `Vector::norm_squared` (whose leading `0 + d0^2` is exact), so the same bits
+    /// as the pass per axis it replaces, which zero-filled `distance2` and then read and
+    /// wrote it once per axis (with the fill, 6.9 % of the L-box case's instructions).
     fn measure(&mut self, x: &Vector<D>) {
         self.distance2.clear();
-        self.distance2.resize(self.index.len(), 0.0);
-        for (d, c) in self.coordinates.iter().enumerate() {
-            let xd = x[d];
-            for (r2, &cd) in self.distance2.iter_mut().zip(c) {
-                let delta = xd - cd;
-                *r2 += delta * delta;
+        match self.coordinates.as_slice() {
+            [c0, c1, c2] => {
+                let (x0, x1, x2) = (x[0], x[1], x[2]);
+                self.distance2.extend(c0.iter().zip(c1).zip(c2).map(|((&a, &b), &c)| {
+                    let (d0, d1, d2) = (x0 - a, x1 - b, x2 - c);
+                    d0 * d0 + d1 * d1 + d2 * d2
+                }));
+            }
+            [c0, c1] => {
+                let (x0, x1) = (x[0], x[1]);
+                self.distance2.extend(c0.iter().zip(c1).map(|(&a, &b)| {
+                    let (d0, d1) = (x0 - a, x1 - b);
+                    d0 * d0 + d1 * d1
+                }));
+            }
+            coordinates => {
+                self.distance2.resize(self.index.len(), 0.0);
+                for (d, c) in coordinates.iter().enumerate() {
+                    let xd = x[d];
+                    for (r2, &cd) in self.distance2.iter_mut().zip(c) {
+                        let delta = xd - cd;
+                        *r2 += delta * delta;
+                    }
+                }
             }
         }
     }
