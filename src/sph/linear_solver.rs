@@ -104,6 +104,29 @@ fn dot<T: Unknown>(a: &[T], b: &[T]) -> f64 {
     sum_over(a.len(), |i| a[i].dot(&b[i]))
 }
 
+/// A matrix-free operator, by rows: `row(i, p)` is `(A p)_i`. Every `Fn(usize, &[T]) -> T`
+/// closure is one.
+pub trait Rows<T>: Sync {
+    /// `(A p)_i`.
+    fn row(&self, i: usize, p: &[T]) -> T;
+
+    /// `out[k] = row(first + k, p)` for a block of consecutive rows, to the bit. An operator
+    /// may compute several rows at once here: each row's sum over its pairs is one serial
+    /// chain of additions, whose latency the rows of a block can hide from each other.
+    fn rows(&self, first: usize, p: &[T], out: &mut [T]) {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.row(first + k, p);
+        }
+    }
+}
+
+impl<T, F: Fn(usize, &[T]) -> T + Sync> Rows<T> for F {
+    #[inline]
+    fn row(&self, i: usize, p: &[T]) -> T {
+        self(i, p)
+    }
+}
+
 /// Rows of the operator per parallel task of the product: small enough that a scene of a
 /// thousand particles still runs on both threads, fixed so the sums do not depend on the
 /// thread count.
@@ -111,16 +134,15 @@ const ROWS: usize = 128;
 
 /// `out = A p` by rows, and `p . A p` summed in fixed chunks: the product and the curvature
 /// of a CG iteration in one pass (one read of `out` and one parallel region fewer).
-fn apply_dot<T: Unknown>(row: &(impl Fn(usize, &[T]) -> T + Sync), p: &[T], out: &mut [T]) -> f64 {
+fn apply_dot<T: Unknown>(row: &impl Rows<T>, p: &[T], out: &mut [T]) -> f64 {
     let partial: Vec<f64> = out
         .par_chunks_mut(ROWS)
         .enumerate()
         .map(|(c, out)| {
+            row.rows(c * ROWS, p, out);
             let mut sum = 0.0;
-            for (k, o) in out.iter_mut().enumerate() {
-                let i = c * ROWS + k;
-                *o = row(i, p);
-                sum += p[i].dot(o);
+            for (k, o) in out.iter().enumerate() {
+                sum += p[c * ROWS + k].dot(o);
             }
             sum
         })
@@ -132,7 +154,7 @@ fn apply_dot<T: Unknown>(row: &(impl Fn(usize, &[T]) -> T + Sync), p: &[T], out:
 /// `inverse_diagonal` is the Jacobi preconditioner (a zero entry freezes that unknown at its
 /// initial value, which is how Dirichlet rows are kept out of the iteration).
 pub fn conjugate_gradient<T: Unknown>(
-    row: impl Fn(usize, &[T]) -> T + Sync,
+    row: impl Rows<T>,
     inverse_diagonal: &[T],
     b: &[T],
     x: &mut [T],
@@ -146,7 +168,7 @@ pub fn conjugate_gradient<T: Unknown>(
 /// preconditioner: `precondition(r, z)` writes `z = M^-1 r`. Unknowns with a zero row in
 /// `M^-1` keep their initial value, as with [`conjugate_gradient`].
 pub fn preconditioned_conjugate_gradient<T: Unknown>(
-    row: impl Fn(usize, &[T]) -> T + Sync,
+    row: impl Rows<T>,
     precondition: impl Fn(&[T], &mut [T]),
     b: &[T],
     x: &mut [T],
@@ -167,7 +189,7 @@ enum Preconditioner<'a, T> {
 /// The CG iteration of both entry points: the same set-up, stopping rule and breakdown
 /// checks; only where `z` is formed differs.
 fn solve<T: Unknown>(
-    row: impl Fn(usize, &[T]) -> T + Sync,
+    row: impl Rows<T>,
     preconditioner: Preconditioner<'_, T>,
     b: &[T],
     x: &mut [T],
@@ -287,7 +309,7 @@ pub const NO_AGGREGATE: u32 = u32::MAX;
 /// general path's three extra passes (restrict, prolong, `r . z`) used to eat what the coarse
 /// level saved in iterations (docs/BENCHMARKS.md, "Two-level pressure preconditioner").
 pub fn two_level_conjugate_gradient(
-    row: impl Fn(usize, &[f64]) -> f64 + Sync,
+    row: impl Rows<f64>,
     inverse_diagonal: &[f64],
     coarse: &impl CoarseSpace,
     b: &[f64],

@@ -39,7 +39,7 @@
 use super::boundary::{Walls, mirror_pressure};
 use super::coarse::CoarseLevel;
 use super::linear_solver::{
-    SolveReport, conjugate_gradient, sum_over, two_level_conjugate_gradient,
+    Rows, SolveReport, conjugate_gradient, sum_over, two_level_conjugate_gradient,
 };
 use super::neighbours::NeighbourList;
 use super::{Matrix, Vector};
@@ -139,6 +139,77 @@ fn divergence_and_first_moment<const D: usize>(
     (divergence * problem.volume, first_moment)
 }
 
+/// The Poisson operator by rows: `(A p)_i = s d_i p_i + sum_k a_k (p_i - p_j)` on the active
+/// rows, 0 on the Dirichlet ones.
+struct PoissonRows<'a, const D: usize> {
+    list: &'a NeighbourList<D>,
+    active: &'a [bool],
+    diagonal: &'a [f64],
+    shift: f64,
+}
+
+impl<const D: usize> PoissonRows<'_, D> {
+    /// The weights and neighbours of row `i`, as slices so that only the gather from `p`
+    /// is bounds-checked.
+    #[inline]
+    fn pairs(&self, i: usize) -> (&[f32], &[u32]) {
+        let pairs = self.list.fluid_pairs(i);
+        (&self.list.laplacian[pairs.clone()], &self.list.index[pairs])
+    }
+}
+
+/// Adds `a_k (p_i - p_j)` of a row's pairs to `sum`, in order.
+#[inline]
+fn add_pairs(sum: &mut f64, pi: f64, p: &[f64], (weights, neighbours): (&[f32], &[u32])) {
+    for (&a, &j) in weights.iter().zip(neighbours) {
+        *sum += f64::from(a) * (pi - p[j as usize]);
+    }
+}
+
+impl<const D: usize> Rows<f64> for PoissonRows<'_, D> {
+    #[inline]
+    fn row(&self, i: usize, p: &[f64]) -> f64 {
+        if !self.active[i] {
+            return 0.0;
+        }
+        // -0 is the neutral element `Iterator::sum` starts from, exact for every sum.
+        let mut sum = -0.0;
+        add_pairs(&mut sum, p[i], p, self.pairs(i));
+        self.shift * self.diagonal[i] * p[i] + sum
+    }
+
+    /// Two rows at a time, their pairs interleaved: each row's sum is a chain of dependent
+    /// additions, and two chains in flight hide each other's latency. Each row's terms are
+    /// added in its own order, so the rows are those of [`PoissonRows::row`] to the bit.
+    fn rows(&self, first: usize, p: &[f64], out: &mut [f64]) {
+        let last = first + out.len().saturating_sub(1);
+        let mut pairs_of_rows = out.chunks_exact_mut(2);
+        for (k, o) in (&mut pairs_of_rows).enumerate() {
+            let (i, j) = (first + 2 * k, first + 2 * k + 1);
+            if !(self.active[i] && self.active[j]) {
+                o[0] = self.row(i, p);
+                o[1] = self.row(j, p);
+                continue;
+            }
+            let (pi, pj) = (p[i], p[j]);
+            let ((wi, ni), (wj, nj)) = (self.pairs(i), self.pairs(j));
+            let common = wi.len().min(wj.len());
+            let (mut si, mut sj) = (-0.0, -0.0);
+            for q in 0..common {
+                si += f64::from(wi[q]) * (pi - p[ni[q] as usize]);
+                sj += f64::from(wj[q]) * (pj - p[nj[q] as usize]);
+            }
+            add_pairs(&mut si, pi, p, (&wi[common..], &ni[common..]));
+            add_pairs(&mut sj, pj, p, (&wj[common..], &nj[common..]));
+            o[0] = self.shift * self.diagonal[i] * pi + si;
+            o[1] = self.shift * self.diagonal[j] * pj + sj;
+        }
+        if let [o] = pairs_of_rows.into_remainder() {
+            *o = self.row(last, p);
+        }
+    }
+}
+
 /// Solves for the pressure (Pa) in place; `pressure` holds the warm start on entry.
 pub fn solve<const D: usize>(
     problem: &PressureProblem<'_, D>,
@@ -177,23 +248,7 @@ pub fn solve<const D: usize>(
             *p = 0.0;
         }
     });
-    let apply = |i: usize, p: &[f64]| {
-        if active[i] {
-            let pi = p[i];
-            // Slices of the row, so that only the gather from `p` is bounds-checked.
-            let pairs = list.fluid_pairs(i);
-            let weights = &list.laplacian[pairs.clone()];
-            let neighbours = &list.index[pairs];
-            shift * diagonal[i] * pi
-                + weights
-                    .iter()
-                    .zip(neighbours)
-                    .map(|(&a, &j)| f64::from(a) * (pi - p[j as usize]))
-                    .sum::<f64>()
-        } else {
-            0.0
-        }
-    };
+    let apply = PoissonRows { list, active: &active, diagonal: &diagonal, shift };
     let coarse = problem.coarse_width.and_then(|width| {
         CoarseLevel::build(
             list,
@@ -344,4 +399,67 @@ fn wall_gradient<const D: usize>(
             correction[i] * sum * volume
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sph::kernel::Wendland;
+    use crate::sph::neighbours::{CellGrid, Periodicity};
+
+    #[test]
+    fn rows_computed_two_at_a_time_are_the_single_rows_to_the_bit() {
+        // A jittered lattice, so that neighbouring rows have different pair counts, with a
+        // Dirichlet row every seventh particle and a field with a sign change.
+        let r0 = 0.01;
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let positions: Vec<Vector<2>> = (0..20)
+            .flat_map(|j| (0..15).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                Vector::<2>::new((i as f64 + 0.3 * next()) * r0, (j as f64 + 0.3 * next()) * r0)
+            })
+            .collect();
+        let n = positions.len();
+        let kernel = Wendland::<2>::new(1.5 * r0);
+        let p = Periodicity::default();
+        let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
+        let list = NeighbourList::build(&positions, n, &[&grid], &kernel, r0 * r0, &p);
+        let counts: Vec<usize> = (0..n).map(|i| list.fluid_pairs(i).len()).collect();
+        assert!(counts.windows(2).any(|w| w[0] != w[1]), "rows of unequal length");
+        let active: Vec<bool> = (0..n).map(|i| i % 7 != 3).collect();
+        let diagonal: Vec<f64> = (0..n)
+            .map(|i| list.fluid_pairs(i).map(|k| f64::from(list.laplacian[k])).sum())
+            .collect();
+        let field: Vec<f64> = positions.iter().map(|x| (x[0] * 40.0).sin() - x[1] * 3.0).collect();
+        let rows = PoissonRows { list: &list, active: &active, diagonal: &diagonal, shift: 1e-6 };
+        // The operator as written before the block form: an iterator sum per row.
+        let reference = |i: usize| {
+            if !active[i] {
+                return 0.0;
+            }
+            let pi = field[i];
+            let pairs = list.fluid_pairs(i);
+            1e-6 * diagonal[i] * pi
+                + list.laplacian[pairs.clone()]
+                    .iter()
+                    .zip(&list.index[pairs])
+                    .map(|(&a, &j)| f64::from(a) * (pi - field[j as usize]))
+                    .sum::<f64>()
+        };
+        for first in [0, 1, 2, 5] {
+            for len in 1..=9 {
+                let mut out = vec![f64::NAN; len];
+                rows.rows(first, &field, &mut out);
+                for (k, o) in out.iter().enumerate() {
+                    let i = first + k;
+                    assert_eq!(o.to_bits(), rows.row(i, &field).to_bits(), "row {i}");
+                    assert_eq!(o.to_bits(), reference(i).to_bits(), "row {i}");
+                }
+            }
+        }
+    }
 }
