@@ -265,11 +265,10 @@ impl CoarseSpace for CoarseLevel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::kernel::Wendland;
     use crate::sph::linear_solver::{
         conjugate_gradient, preconditioned_conjugate_gradient, two_level_conjugate_gradient,
     };
-    use crate::sph::neighbours::{CellGrid, Periodicity};
+    use crate::sph::neighbours::fluid_only_list;
 
     /// A 2D lattice column, 24 x 48 particles, its top row Dirichlet: the pressure operator's
     /// structure (Shao-Lo weights of the neighbour list, shift 1e-6).
@@ -279,10 +278,7 @@ mod tests {
             .flat_map(|j| (0..24).map(move |i| Vector::<2>::new(i as f64 * r0, j as f64 * r0)))
             .collect();
         let n = positions.len();
-        let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity::default();
-        let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
-        let list = NeighbourList::build(&positions, n, &[&grid], &kernel, r0 * r0, &p);
+        let list = fluid_only_list(&positions, 1.5 * r0, r0 * r0);
         let active: Vec<bool> = positions.iter().map(|x| x[1] < 47.0 * r0 - 1e-9).collect();
         let diagonal: Vec<f64> = (0..n)
             .map(|i| list.fluid_pairs(i).map(|k| f64::from(list.laplacian[k])).sum())

@@ -979,6 +979,21 @@ impl<const D: usize> NeighbourList<D> {
     }
 }
 
+/// The list of a fluid cloud alone, no walls and no periodic axes, with the kernel of
+/// smoothing length `h` (the set-up of the operator tests of other modules).
+#[cfg(test)]
+pub(crate) fn fluid_only_list<const D: usize>(
+    positions: &[Vector<D>],
+    h: f64,
+    particle_volume: f64,
+) -> NeighbourList<D> {
+    let kernel = Wendland::<D>::new(h);
+    let p = Periodicity::default();
+    let n = positions.len();
+    let grid = CellGrid::build(positions, 0..n, kernel.support(), &p).unwrap();
+    NeighbourList::build(positions, n, &[&grid], &kernel, particle_volume, &p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

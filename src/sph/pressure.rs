@@ -404,8 +404,7 @@ fn wall_gradient<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::kernel::Wendland;
-    use crate::sph::neighbours::{CellGrid, Periodicity};
+    use crate::sph::neighbours::fluid_only_list;
 
     #[test]
     fn rows_computed_two_at_a_time_are_the_single_rows_to_the_bit() {
@@ -424,10 +423,7 @@ mod tests {
             })
             .collect();
         let n = positions.len();
-        let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity::default();
-        let grid = CellGrid::build(&positions, 0..n, kernel.support(), &p).unwrap();
-        let list = NeighbourList::build(&positions, n, &[&grid], &kernel, r0 * r0, &p);
+        let list = fluid_only_list(&positions, 1.5 * r0, r0 * r0);
         let counts: Vec<usize> = (0..n).map(|i| list.fluid_pairs(i).len()).collect();
         assert!(counts.windows(2).any(|w| w[0] != w[1]), "rows of unequal length");
         let active: Vec<bool> = (0..n).map(|i| i % 7 != 3).collect();
