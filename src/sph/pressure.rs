@@ -156,6 +156,12 @@ impl<const D: usize> PoissonRows<'_, D> {
         let pairs = self.list.fluid_pairs(i);
         (&self.list.laplacian[pairs.clone()], &self.list.index[pairs])
     }
+
+    /// Active row `i` from its sum over the pairs: `s d_i p_i + sum`.
+    #[inline]
+    fn with_diagonal(&self, i: usize, pi: f64, sum: f64) -> f64 {
+        self.shift * self.diagonal[i] * pi + sum
+    }
 }
 
 /// Adds `a_k (p_i - p_j)` of a row's pairs to `sum`, in order.
@@ -175,7 +181,7 @@ impl<const D: usize> Rows<f64> for PoissonRows<'_, D> {
         // -0 is the neutral element `Iterator::sum` starts from, exact for every sum.
         let mut sum = -0.0;
         add_pairs(&mut sum, p[i], p, self.pairs(i));
-        self.shift * self.diagonal[i] * p[i] + sum
+        self.with_diagonal(i, p[i], sum)
     }
 
     /// Two rows at a time, their pairs interleaved: each row's sum is a chain of dependent
@@ -201,8 +207,8 @@ impl<const D: usize> Rows<f64> for PoissonRows<'_, D> {
             }
             add_pairs(&mut si, pi, p, (&wi[common..], &ni[common..]));
             add_pairs(&mut sj, pj, p, (&wj[common..], &nj[common..]));
-            o[0] = self.shift * self.diagonal[i] * pi + si;
-            o[1] = self.shift * self.diagonal[j] * pj + sj;
+            o[0] = self.with_diagonal(i, pi, si);
+            o[1] = self.with_diagonal(j, pj, sj);
         }
         if let [o] = pairs_of_rows.into_remainder() {
             *o = self.row(last, p);

@@ -197,8 +197,7 @@ mod tests {
 
     #[test]
     fn the_displacement_bound_changes_no_move() {
-        use super::super::kernel::Wendland;
-        use super::super::neighbours::{CellGrid, NeighbourList, Periodicity};
+        use super::super::neighbours::{Periodicity, fluid_only_list};
         // A jittered lattice, every particle then moved by up to `step` in a pseudo-random
         // direction: many pairs come closer than the limit, most stay far beyond its reach.
         let r0 = 0.01;
@@ -216,10 +215,8 @@ mod tests {
             }
         }
         let n = start.len();
-        let kernel = Wendland::<2>::new(1.5 * r0);
-        let p = Periodicity { axes: [None, None], mirrors: Default::default() };
-        let grid = CellGrid::build(&start, 0..n, kernel.support(), &p).unwrap();
-        let list = NeighbourList::build(&start, n, &[&grid], &kernel, r0 * r0, &p);
+        let p = Periodicity::default();
+        let list = fluid_only_list(&start, 1.5 * r0, r0 * r0);
         let moved: Vec<Vector<2>> = start
             .iter()
             .map(|x| {
